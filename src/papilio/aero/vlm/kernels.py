@@ -1,0 +1,312 @@
+"""Biot-Savart kernels: the hot loops of the vortex-lattice method, compiled with Numba.
+
+All kernels are float64, parallel over *targets* (each thread owns its output rows, so there
+are no write races) and cached on disk after the first compilation.
+
+Regularization
+--------------
+A straight segment from ``a`` to ``b`` of circulation ``gamma`` induces at ``p``::
+
+    v = gamma / (4 pi) * (r1 x r2) / (|r1 x r2|^2 + (rc |r0|)^2) * r0 . (r1/|r1| - r2/|r2|)
+
+with ``r0 = b - a``, ``r1 = p - a``, ``r2 = p - b``. Since ``|r1 x r2| = h |r0|`` with ``h``
+the distance from the segment's line, the core term turns the classical ``1/h`` singularity
+into ``h / (h^2 + rc^2)`` (a Rosenhead-type finite core of radius ``rc`` [m]): the velocity
+is bounded everywhere and vanishes on the segment's own line, so a segment induces nothing at
+its own midpoint. ``rc = 0`` gives the classical singular law away from the line.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+_INV_4PI = 1.0 / (4.0 * np.pi)
+# Squared length below which an endpoint distance is treated as zero (m^2): keeps the
+# kernel finite when a target sits exactly on a segment's end node (wake nodes do).
+_TINY = 1e-300
+# Targets per chunk in lattice_velocities: a chunk's row buffers (2 x 4 x columns x chunk
+# doubles) stay in the L1/L2 cache for the lattices papilio meets (tens of columns).
+_CHUNK = 32
+
+
+@njit(parallel=True, fastmath=True, cache=True, nogil=True, error_model="numpy")
+def segment_velocities(
+    targets: FloatArray,
+    starts: FloatArray,
+    ends: FloatArray,
+    strengths: FloatArray,
+    core_radius_sq: float,
+    out: FloatArray,
+) -> None:
+    """Add the velocity induced by straight vortex segments at target points to ``out``.
+
+    Parameters
+    ----------
+    targets
+        (3, M) target coordinates [m] (structure of arrays for vectorization).
+    starts, ends
+        (3, N) segment start and end coordinates [m].
+    strengths
+        (N,) segment circulations [m^2/s], positive by the right-hand rule about start->end.
+    core_radius_sq
+        Squared core radius rc^2 [m^2].
+    out
+        (3, M) velocities [m/s], incremented in place.
+    """
+    m_targets = targets.shape[1]
+    n_segments = starts.shape[1]
+    ax, ay, az = starts[0], starts[1], starts[2]
+    bx, by, bz = ends[0], ends[1], ends[2]
+    for m in prange(m_targets):
+        px = targets[0, m]
+        py = targets[1, m]
+        pz = targets[2, m]
+        u = 0.0
+        v = 0.0
+        w = 0.0
+        for n in range(n_segments):
+            r1x = px - ax[n]
+            r1y = py - ay[n]
+            r1z = pz - az[n]
+            r2x = px - bx[n]
+            r2y = py - by[n]
+            r2z = pz - bz[n]
+            r0x = r1x - r2x
+            r0y = r1y - r2y
+            r0z = r1z - r2z
+            cx = r1y * r2z - r1z * r2y
+            cy = r1z * r2x - r1x * r2z
+            cz = r1x * r2y - r1y * r2x
+            cross_sq = cx * cx + cy * cy + cz * cz
+            l0_sq = r0x * r0x + r0y * r0y + r0z * r0z
+            # One division per interaction: r0.(r1/|r1| - r2/|r2|) over the core-regularized
+            # |r1 x r2|^2, with both distances brought onto a common denominator.
+            n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z + _TINY)
+            n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + _TINY)
+            dot = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (
+                r0x * r2x + r0y * r2y + r0z * r2z
+            ) * n1
+            k = strengths[n] * dot / ((cross_sq + core_radius_sq * l0_sq + _TINY) * n1 * n2)
+            u += k * cx
+            v += k * cy
+            w += k * cz
+        out[0, m] += _INV_4PI * u
+        out[1, m] += _INV_4PI * v
+        out[2, m] += _INV_4PI * w
+
+
+@njit(parallel=True, fastmath=True, cache=True, nogil=True, error_model="numpy")
+def ring_normal_influence(
+    points: FloatArray,
+    normals: FloatArray,
+    ring_nodes: FloatArray,
+    row_core_radius_sq: FloatArray,
+    out: FloatArray,
+) -> None:
+    """Normal velocity at points induced by unit-strength vortex rings of a lattice.
+
+    Each unique segment is evaluated once per point and shared by the two rings beside it:
+    ring (i, j) = spanwise (i, j) + chordwise (i, j + 1) - spanwise (i + 1, j)
+    - chordwise (i, j), with segments oriented as in :func:`lattice_velocities`.
+
+    Parameters
+    ----------
+    points
+        (M, 3) collocation points [m].
+    normals
+        (M, 3) unit normals at the points.
+    ring_nodes
+        (R + 1, C + 1, 3) ring corner nodes [m]; ring (i, j) runs
+        (i, j) -> (i, j+1) -> (i+1, j+1) -> (i+1, j) -> (i, j).
+    row_core_radius_sq
+        (R + 1,) squared core radius [m^2] of the spanwise segments on each node row; a
+        chordwise segment between rows i and i + 1 uses row i + 1's value (the same rule as
+        :func:`lattice_velocities`, so that coinciding segments of two lattices cancel).
+    out
+        (M, R * C) influence coefficients [m^-1] (row-major ring index ``i * C + j``),
+        overwritten.
+    """
+    n_node_rows = ring_nodes.shape[0]
+    n_cols = ring_nodes.shape[1] - 1
+    for m in prange(points.shape[0]):
+        px = points[m, 0]
+        py = points[m, 1]
+        pz = points[m, 2]
+        nx = normals[m, 0]
+        ny = normals[m, 1]
+        nz = normals[m, 2]
+        rows = np.empty((2, 4, n_cols + 1))
+        span = np.empty((2, n_cols))
+        chord = np.empty(n_cols + 1)
+        for i in range(n_node_rows):
+            cur = rows[i % 2]
+            prev = rows[(i + 1) % 2]
+            for j in range(n_cols + 1):
+                rx = px - ring_nodes[i, j, 0]
+                ry = py - ring_nodes[i, j, 1]
+                rz = pz - ring_nodes[i, j, 2]
+                cur[0, j] = rx
+                cur[1, j] = ry
+                cur[2, j] = rz
+                cur[3, j] = np.sqrt(rx * rx + ry * ry + rz * rz + _TINY)
+            core_sq = row_core_radius_sq[i]
+            span_cur = span[i % 2]
+            for j in range(n_cols):
+                du, dv, dw = _segment_from_distances(
+                    cur[0, j], cur[1, j], cur[2, j], cur[3, j],
+                    cur[0, j + 1], cur[1, j + 1], cur[2, j + 1], cur[3, j + 1],
+                    1.0, core_sq,
+                )
+                span_cur[j] = du * nx + dv * ny + dw * nz
+            if i > 0:
+                span_prev = span[(i + 1) % 2]
+                for j in range(n_cols + 1):
+                    du, dv, dw = _segment_from_distances(
+                        prev[0, j], prev[1, j], prev[2, j], prev[3, j],
+                        cur[0, j], cur[1, j], cur[2, j], cur[3, j],
+                        1.0, core_sq,
+                    )
+                    chord[j] = du * nx + dv * ny + dw * nz
+                base = (i - 1) * n_cols
+                for j in range(n_cols):
+                    out[m, base + j] = _INV_4PI * (
+                        span_prev[j] - span_cur[j] + chord[j + 1] - chord[j]
+                    )
+
+
+@njit(parallel=True, fastmath=True, cache=True, nogil=True, error_model="numpy")
+def lattice_velocities(
+    targets: FloatArray,
+    nodes: FloatArray,
+    span_strengths: FloatArray,
+    chord_strengths: FloatArray,
+    row_core_radius_sq: FloatArray,
+    out: FloatArray,
+) -> None:
+    """Add the velocity induced by a vortex-ring lattice, evaluated as unique segments.
+
+    The lattice's segments are the ``(R + 1) x C`` spanwise segments (i, j) -> (i, j + 1) and
+    the ``R x (C + 1)`` chordwise segments (i, j) -> (i + 1, j), each with the net strength of
+    the rings on its two sides. Target-to-node distances are computed once per node and shared
+    by the segments that meet there (a quarter of the square roots of a segment-by-segment
+    evaluation).
+
+    Parameters
+    ----------
+    targets
+        (3, M) target points [m].
+    nodes
+        (3, R + 1, C + 1) lattice nodes [m].
+    span_strengths
+        (R + 1, C) net circulation [m^2/s] of the spanwise segments.
+    chord_strengths
+        (R, C + 1) net circulation [m^2/s] of the chordwise segments.
+    row_core_radius_sq
+        (R + 1,) squared core radius [m^2] of the spanwise segments of each node row; the
+        chordwise segments ending on row i use row i's value.
+    out
+        (3, M) velocities [m/s], incremented in place.
+    """
+    n_rows = nodes.shape[1]
+    n_cols = nodes.shape[2]
+    n_targets = targets.shape[1]
+    # Targets are processed in chunks: the innermost loops run over the chunk's targets
+    # (contiguous, SIMD-friendly), and each node's distance to them is computed once and
+    # shared by the up to four segments that meet at the node.
+    n_chunks = (n_targets + _CHUNK - 1) // _CHUNK
+    for c in prange(n_chunks):
+        m0 = c * _CHUNK
+        n_here = min(n_targets, m0 + _CHUNK) - m0
+        p = np.zeros((3, _CHUNK))
+        for k in range(n_here):
+            p[0, k] = targets[0, m0 + k]
+            p[1, k] = targets[1, m0 + k]
+            p[2, k] = targets[2, m0 + k]
+        acc = np.zeros((3, _CHUNK))
+        # rows[i % 2, :, j, k]: p_k - node(i, j) and its norm, for the current and last row
+        rows = np.empty((2, 4, n_cols, _CHUNK))
+        for i in range(n_rows):
+            cur = rows[i % 2]
+            prev = rows[(i + 1) % 2]
+            for j in range(n_cols):
+                nx = nodes[0, i, j]
+                ny = nodes[1, i, j]
+                nz = nodes[2, i, j]
+                for k in range(_CHUNK):
+                    rx = p[0, k] - nx
+                    ry = p[1, k] - ny
+                    rz = p[2, k] - nz
+                    cur[0, j, k] = rx
+                    cur[1, j, k] = ry
+                    cur[2, j, k] = rz
+                    cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz + _TINY)
+            core_sq = row_core_radius_sq[i]
+            for j in range(n_cols - 1):  # spanwise segments of row i: (i, j) -> (i, j + 1)
+                _accumulate_segment(cur[:, j], cur[:, j + 1], span_strengths[i, j], core_sq, acc)
+            if i > 0:  # chordwise segments between rows i - 1 and i: (i-1, j) -> (i, j)
+                for j in range(n_cols):
+                    _accumulate_segment(
+                        prev[:, j], cur[:, j], chord_strengths[i - 1, j], core_sq, acc
+                    )
+        for k in range(n_here):
+            out[0, m0 + k] += _INV_4PI * acc[0, k]
+            out[1, m0 + k] += _INV_4PI * acc[1, k]
+            out[2, m0 + k] += _INV_4PI * acc[2, k]
+
+
+@njit(fastmath=True, cache=True, nogil=True, inline="always", error_model="numpy")
+def _accumulate_segment(
+    start: FloatArray, end: FloatArray, strength: float, core_radius_sq: float, acc: FloatArray
+) -> None:
+    """acc[:, k] += 4 pi * velocity of one segment at the chunk's target k.
+
+    ``start[:3, k] = p_k - a`` and ``start[3, k] = |p_k - a|``; ``end`` likewise for b.
+    """
+    if strength == 0.0:
+        return
+    for k in range(start.shape[1]):
+        r1x = start[0, k]
+        r1y = start[1, k]
+        r1z = start[2, k]
+        n1 = start[3, k]
+        r2x = end[0, k]
+        r2y = end[1, k]
+        r2z = end[2, k]
+        n2 = end[3, k]
+        r0x = r1x - r2x
+        r0y = r1y - r2y
+        r0z = r1z - r2z
+        cx = r1y * r2z - r1z * r2y
+        cy = r1z * r2x - r1x * r2z
+        cz = r1x * r2y - r1y * r2x
+        cross_sq = cx * cx + cy * cy + cz * cz
+        l0_sq = r0x * r0x + r0y * r0y + r0z * r0z
+        dot = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (r0x * r2x + r0y * r2y + r0z * r2z) * n1
+        kk = strength * dot / ((cross_sq + core_radius_sq * l0_sq + _TINY) * n1 * n2)
+        acc[0, k] += kk * cx
+        acc[1, k] += kk * cy
+        acc[2, k] += kk * cz
+
+
+@njit(fastmath=True, cache=True, nogil=True, inline="always", error_model="numpy")
+def _segment_from_distances(
+    r1x: float, r1y: float, r1z: float, n1: float,
+    r2x: float, r2y: float, r2z: float, n2: float,
+    strength: float, core_radius_sq: float,
+) -> tuple[float, float, float]:
+    """4 pi times the velocity of a segment a->b at p, from r1 = p - a, r2 = p - b, norms."""
+    r0x = r1x - r2x
+    r0y = r1y - r2y
+    r0z = r1z - r2z
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    cross_sq = cx * cx + cy * cy + cz * cz
+    l0_sq = r0x * r0x + r0y * r0y + r0z * r0z
+    dot = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (r0x * r2x + r0y * r2y + r0z * r2z) * n1
+    k = strength * dot / ((cross_sq + core_radius_sq * l0_sq + _TINY) * n1 * n2)
+    return k * cx, k * cy, k * cz

@@ -1,0 +1,567 @@
+"""The unsteady vortex-lattice method (UVLM) with a free, rigid or no wake.
+
+Each rigid lifting surface carries a lattice of vortex rings (see :mod:`.lattice`); every
+time step a row of wake rings is shed from each trailing edge and the ring circulations are
+found from no-penetration at the collocation points. Katz & Plotkin (2001), ch. 13, is the
+reference; the choices below are papilio's.
+
+Time step ``t_{n-1} -> t_n``
+----------------------------
+1. Wake nodes move with the velocity found at ``t_{n-1}`` (forward Euler): the local flow
+   velocity (free stream plus the velocity induced by all surfaces and wakes) for
+   ``wake="free"`` (roll-up), the free stream alone for ``wake="rigid"``. Rows older than
+   ``max_wake_age`` are dropped.
+2. The surfaces take their poses at ``t_n`` and a new node row is shed on each trailing edge.
+   The node row that left the trailing edge at ``t_{n-1}`` is placed a quarter of the way
+   from the trailing edge to where the flow carried it (``shed_fraction = 0.25``), and the
+   newest wake ring, between the trailing edge and that row, takes the trailing-edge ring's
+   circulation *at t_n* (an implicit Kutta condition, solved together with the bound rings).
+   The vorticity shed during the step thus sits a quarter step behind the trailing edge: the
+   lumped-vortex (1/4 - 3/4) rule applied to the first wake panel, which the bound lattice's
+   collocation points are built for. With the row left where the flow carried it (the common
+   choice, ``shed_fraction = 1``) the indicial lift of a flat plate is 12% above Wagner's at
+   two semichords of travel for 8 chordwise panels; with the quarter-step rule and a wake panel
+   as long as the last bound panel (U dt = chord / n_chord) it is within 2.5% and converges to
+   the exact Wagner function as the mesh is refined (``tests/verification``). The whole wake
+   stays a quarter step "younger" than its material position, an O(dt) phase error that
+   vanishes with the step.
+3. One dense solve ``A gamma = b``: the self-influence block of every surface is computed once
+   in its own frame (rigid surfaces: normal-velocity influence is invariant under rigid motion);
+   the blocks between surfaces and the newest wake rings' columns are renewed every step.
+4. Loads: Kutta-Joukowski ``rho Gamma (V x l)`` on every bound segment with the local relative
+   velocity (free stream + induced - surface motion), plus the unsteady term
+   ``rho dGamma/dt A n`` per ring (second-order backward difference on the last three steps,
+   first order for the first two steps after the impulsive start). The segment forces keep
+   the leading-edge suction that a normal-pressure integration of a flat lattice would miss.
+
+``wake="none"`` is seed 000's lumped-vortex comparison model: no free vortices; behind each
+trailing-edge ring a steady semi-infinite trailing pair carrying the trailing-edge circulation
+(closed ``far_wake_length`` downstream, where it induces nothing measurable), laid along the
+relative wind at the trailing edge and renewed every step.
+
+Frames: everything the solver stores or returns is in the inertial frame unless a docstring
+says otherwise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from threadpoolctl import ThreadpoolController
+
+from papilio.aero.interface import AerodynamicModel, SurfaceKinematics, SurfaceLoads
+from papilio.aero.vlm.kernels import lattice_velocities, ring_normal_influence
+from papilio.aero.vlm.lattice import LiftingSurface
+from papilio.aero.vlm.segments import net_segment_strengths, segment_midpoints_and_vectors
+from papilio.aero.vlm.wake import WAKE_MODELS, Wake
+from papilio.errors import ConfigError
+
+FloatArray = NDArray[np.float64]
+
+# The dense solve is small (hundreds of unknowns): BLAS threads would only spin against the
+# Numba kernels' threads (measured 5 ms instead of 0.7 ms per 256-unknown solve), so the
+# solve runs on one BLAS thread.
+_BLAS = ThreadpoolController()
+
+
+@dataclass
+class _Placed:
+    """A surface's geometry at the current instant, inertial frame."""
+
+    ring_nodes: FloatArray  # (nc + 1, ns + 1, 3)
+    collocation: FloatArray  # (nc * ns, 3)
+    normals: FloatArray  # (nc * ns, 3)
+    kinematics: SurfaceKinematics
+
+
+@dataclass
+class VortexLatticeState:
+    """Everything the solver remembers between steps (for checkpoints and restarts).
+
+    Attributes
+    ----------
+    time
+        Time [s] of the last step.
+    circulation
+        Ring circulations [m^2/s] of each surface, (nc, ns) each.
+    wakes
+        Each surface's wake (inertial frame).
+    wake_velocity
+        Velocity [m/s] of each wake's nodes found at ``time``, used for the next convection.
+    kinematics
+        The surfaces' kinematics at ``time``.
+    history
+        Earlier solutions for the circulation's time derivative: up to two pairs
+        ``(time, circulation list)``, oldest first, from steps after the start.
+    """
+
+    time: float
+    circulation: list[FloatArray]
+    wakes: list[Wake]
+    wake_velocity: list[FloatArray]
+    kinematics: list[SurfaceKinematics]
+    history: list[tuple[float, list[FloatArray]]] = field(default_factory=list)
+
+
+class VortexLatticeModel(AerodynamicModel):
+    """Unsteady vortex-ring panel method for any number of rigid lifting surfaces.
+
+    Parameters
+    ----------
+    surfaces
+        The lifting surfaces, each meshed in its own frame.
+    density
+        Air density [kg/m^3].
+    freestream
+        (3,) velocity of the undisturbed air [m/s], inertial frame.
+    wake
+        ``"free"`` (roll-up), ``"rigid"`` (wake carried by the free stream only) or ``"none"``
+        (steady trailing wake renewed every step: the lumped-vortex model).
+    max_wake_age
+        Wake rows older than this [s] are dropped (None keeps the whole wake). Seed 002
+        compares half-period and one-period wakes.
+    bound_core_radius
+        Core radius [m] of the bound segments; default 1% of the smallest mean panel chord
+        (changes the collocation-point velocities by < 1e-3 relative).
+    wake_core_radius
+        Core radius [m] of the wake segments; default 10% of the largest mean panel chord, so
+        that wake filaments passing near a wing, or two wings that touch, give bounded
+        velocities.
+    far_wake_length
+        Length [m] of the trailing pairs of ``wake="none"``; default 100 times the largest
+        chord.
+    shed_fraction
+        Where the newest shed row is placed, as a fraction of the way from the trailing edge to
+        where the flow carried the previous trailing-edge nodes (0 < f <= 1); default 0.25.
+    """
+
+    def __init__(
+        self,
+        surfaces: Sequence[LiftingSurface],
+        density: float = 1.225,
+        freestream: Sequence[float] | FloatArray = (0.0, 0.0, 0.0),
+        wake: str = "free",
+        max_wake_age: float | None = None,
+        bound_core_radius: float | None = None,
+        wake_core_radius: float | None = None,
+        far_wake_length: float | None = None,
+        shed_fraction: float = 0.25,
+    ) -> None:
+        if not surfaces:
+            raise ConfigError("surfaces: at least one lifting surface is needed")
+        if wake not in WAKE_MODELS:
+            raise ConfigError(f"wake = {wake!r}: must be one of {', '.join(WAKE_MODELS)}")
+        if not density > 0:
+            raise ConfigError(f"density = {density!r}: must be > 0 kg/m^3")
+        if max_wake_age is not None and not max_wake_age > 0:
+            raise ConfigError(f"max_wake_age = {max_wake_age!r}: must be > 0 s or None")
+        if not 0.0 < shed_fraction <= 1.0:
+            raise ConfigError(f"shed_fraction = {shed_fraction!r}: must be in (0, 1]")
+        self.shed_fraction = float(shed_fraction)
+        self.surfaces = list(surfaces)
+        self.density = float(density)
+        self.freestream = np.asarray(freestream, dtype=float).reshape(3)
+        self.wake_model = wake
+        self.max_wake_age = max_wake_age
+        panel_chords = [
+            float(np.mean(np.linalg.norm(np.diff(s.nodes, axis=0), axis=-1)))
+            for s in self.surfaces
+        ]
+        chords = [
+            float(np.max(np.linalg.norm(s.nodes[-1] - s.nodes[0], axis=-1))) for s in self.surfaces
+        ]
+        self.bound_core_radius = (
+            0.01 * min(panel_chords) if bound_core_radius is None else float(bound_core_radius)
+        )
+        self.wake_core_radius = (
+            0.1 * max(panel_chords) if wake_core_radius is None else float(wake_core_radius)
+        )
+        if self.bound_core_radius < 0 or self.wake_core_radius < 0:
+            raise ConfigError("core radii: must be >= 0 m")
+        self.far_wake_length = 100.0 * max(chords) if far_wake_length is None else far_wake_length
+        # Panel offsets of each surface in the global unknown vector.
+        sizes = [s.n_panels for s in self.surfaces]
+        self._offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
+        self._self_influence = [self._surface_self_influence(s) for s in self.surfaces]
+        self._state: VortexLatticeState | None = None
+        self._placed: list[_Placed] = []
+
+    # ------------------------------------------------------------------ interface
+    @property
+    def n_surfaces(self) -> int:
+        """Number of lifting surfaces."""
+        return len(self.surfaces)
+
+    def start(self, time: float, kinematics: list[SurfaceKinematics]) -> list[SurfaceLoads]:
+        """Place the surfaces at ``time`` [s] with no circulation and no wake.
+
+        The surfaces start impulsively: the returned loads are zero, the first :meth:`step`
+        creates the circulation (and the added-mass impulse that goes with it).
+        """
+        self._check_kinematics(kinematics)
+        self._placed = [self._place(s, k) for s, k in zip(self.surfaces, kinematics, strict=True)]
+        wakes = [Wake.empty(p.ring_nodes[-1]) for p in self._placed]
+        self._state = VortexLatticeState(
+            time=float(time),
+            circulation=[np.zeros((s.n_chord, s.n_span)) for s in self.surfaces],
+            wakes=wakes,
+            wake_velocity=[
+                np.broadcast_to(self.freestream, w.nodes.shape).copy() for w in wakes
+            ],
+            kinematics=list(kinematics),
+        )
+        return [self._zero_loads(s, p) for s, p in zip(self.surfaces, self._placed, strict=True)]
+
+    def step(self, time: float, kinematics: list[SurfaceKinematics]) -> list[SurfaceLoads]:
+        """Advance to ``time`` [s]; returns each surface's loads there (inertial frame)."""
+        state = self._require_state()
+        self._check_kinematics(kinematics)
+        dt = float(time) - state.time
+        if not dt > 0:
+            raise ConfigError(f"time = {time!r}: must be later than the last step {state.time!r}")
+        self._placed = [self._place(s, k) for s, k in zip(self.surfaces, kinematics, strict=True)]
+        self._advance_wakes(state, dt)
+        circulation = self._solve_circulation(state)
+        rates = self._circulation_rates(state, float(time), circulation)
+        state.history = [*state.history[-1:], (float(time), circulation)]
+        state.circulation = circulation
+        state.time = float(time)
+        state.kinematics = list(kinematics)
+        segment_velocity, wake_velocity = self._flow_velocities(state)
+        state.wake_velocity = wake_velocity
+        return [
+            self._loads(i, circulation[i], rates[i], segment_velocity[i])
+            for i in range(self.n_surfaces)
+        ]
+
+    @staticmethod
+    def _circulation_rates(
+        state: VortexLatticeState, time: float, circulation: list[FloatArray]
+    ) -> list[FloatArray]:
+        """dGamma/dt [m^2/s^2] at ``time``: BDF2 on variable steps once two solutions exist."""
+        if len(state.history) < 2:
+            h = time - state.time
+            return [(g - g0) / h for g, g0 in zip(circulation, state.circulation, strict=True)]
+        (t2, g2), (t1, g1) = state.history
+        h1, h2 = time - t1, t1 - t2
+        a0 = (2.0 * h1 + h2) / (h1 * (h1 + h2))
+        a1 = -(h1 + h2) / (h1 * h2)
+        a2 = h1 / (h2 * (h1 + h2))
+        return [
+            a0 * g + a1 * b + a2 * c for g, b, c in zip(circulation, g1, g2, strict=True)
+        ]
+
+    # ------------------------------------------------------------------ public helpers
+    @property
+    def state(self) -> VortexLatticeState:
+        """The solver's memory (circulation, wakes, their velocities) after the last step."""
+        return self._require_state()
+
+    def restore(self, state: VortexLatticeState) -> None:
+        """Continue from a saved :class:`VortexLatticeState` (e.g. a checkpoint)."""
+        self._check_kinematics(state.kinematics)
+        self._state = state
+        self._placed = [
+            self._place(s, k) for s, k in zip(self.surfaces, state.kinematics, strict=True)
+        ]
+
+    @property
+    def circulation(self) -> list[FloatArray]:
+        """Ring circulations [m^2/s] of each surface, (nc, ns) each, at the last step."""
+        return self._require_state().circulation
+
+    @property
+    def wakes(self) -> list[Wake]:
+        """Each surface's wake (inertial frame) at the last step."""
+        return self._require_state().wakes
+
+    def placed_ring_nodes(self) -> list[FloatArray]:
+        """Each surface's ring nodes [m] at the last step, inertial frame."""
+        return [p.ring_nodes for p in self._placed]
+
+    def placed_panel_nodes(self) -> list[FloatArray]:
+        """Each surface's panel corner nodes [m] at the last step, inertial frame."""
+        return [
+            p.kinematics.to_inertial(s.nodes)
+            for s, p in zip(self.surfaces, self._placed, strict=True)
+        ]
+
+    def induced_velocity(self, points: FloatArray, include_freestream: bool = True) -> FloatArray:
+        """Air velocity [m/s] at arbitrary points (..., 3) [m], inertial frame.
+
+        The velocity induced by every surface and wake (regularized kernel), plus the free
+        stream unless ``include_freestream`` is False.
+        """
+        state = self._require_state()
+        pts = np.asarray(points, dtype=float)
+        flat = np.ascontiguousarray(pts.reshape(-1, 3).T)
+        out = np.zeros_like(flat)
+        for i in range(self.n_surfaces):
+            self._add_lattice_velocity(flat, i, state.circulation[i], out)
+        vel = out.T.reshape(pts.shape)
+        return vel + self.freestream if include_freestream else vel
+
+    # ------------------------------------------------------------------ internals
+    def _require_state(self) -> VortexLatticeState:
+        if self._state is None:
+            raise RuntimeError("VortexLatticeModel.start() must be called before step()")
+        return self._state
+
+    def _check_kinematics(self, kinematics: Sequence[SurfaceKinematics]) -> None:
+        if len(kinematics) != self.n_surfaces:
+            raise ConfigError(
+                f"kinematics: {len(kinematics)} given for {self.n_surfaces} surfaces"
+            )
+
+    def _surface_self_influence(self, surface: LiftingSurface) -> FloatArray:
+        n = surface.n_panels
+        out = np.empty((n, n))
+        ring_normal_influence(
+            surface.collocation.reshape(-1, 3),
+            surface.normals.reshape(-1, 3),
+            surface.ring_nodes,
+            np.full(surface.n_chord + 1, self.bound_core_radius**2),
+            out,
+        )
+        return out
+
+    @staticmethod
+    def _place(surface: LiftingSurface, kin: SurfaceKinematics) -> _Placed:
+        rot = np.asarray(kin.rotation, dtype=float)
+        return _Placed(
+            ring_nodes=np.ascontiguousarray(kin.to_inertial(surface.ring_nodes)),
+            collocation=np.ascontiguousarray(kin.to_inertial(surface.collocation).reshape(-1, 3)),
+            normals=np.ascontiguousarray((surface.normals @ rot.T).reshape(-1, 3)),
+            kinematics=kin,
+        )
+
+    def _advance_wakes(self, state: VortexLatticeState, dt: float) -> None:
+        """Convect (free / rigid) or renew (none) each wake, then shed a new row."""
+        for i, placed in enumerate(self._placed):
+            te = placed.ring_nodes[-1]
+            if self.wake_model == "none":
+                state.wakes[i] = self._steady_trailing_wake(te, placed.kinematics)
+                continue
+            wake = state.wakes[i]
+            wake.advance(state.wake_velocity[i] * dt, dt)
+            # the row that left the trailing edge last step: a quarter step behind it
+            wake.nodes[0] = te + self.shed_fraction * (wake.nodes[0] - te)
+            wake.shed_row(te)
+            wake.truncate(self.max_wake_age)
+
+    def _steady_trailing_wake(self, te: FloatArray, kin: SurfaceKinematics) -> Wake:
+        """One ring row from the trailing edge far along the relative wind (lumped vortex)."""
+        relative_wind = self.freestream - kin.point_velocity(te)
+        speed = np.linalg.norm(relative_wind, axis=-1, keepdims=True)
+        chordwise = kin.rotation[:, 0]  # surface x axis: leading to trailing edge
+        direction = np.where(
+            speed > 1e-9, relative_wind / np.maximum(speed, 1e-300), chordwise[None, :]
+        )
+        far = te + self.far_wake_length * direction
+        return Wake(
+            nodes=np.stack([te, far]),
+            strengths=np.zeros((1, te.shape[0] - 1)),
+            ages=np.zeros(2),
+        )
+
+    def _solve_circulation(self, state: VortexLatticeState) -> list[FloatArray]:
+        n_total = int(self._offsets[-1])
+        matrix = np.empty((n_total, n_total))
+        rhs = np.empty(n_total)
+        core_sq = self.bound_core_radius**2
+        wake_core_sq = self.wake_core_radius**2
+        # the newest wake ring's leading segment lies on the bound trailing-edge segment: it
+        # takes the bound core so that the two cancel exactly when their strengths are equal
+        newest_cores = np.array([core_sq, wake_core_sq])
+        for r, placed_r in enumerate(self._placed):
+            rows = slice(self._offsets[r], self._offsets[r + 1])
+            for s, placed_s in enumerate(self._placed):
+                cols = slice(self._offsets[s], self._offsets[s + 1])
+                if r == s:
+                    matrix[rows, cols] = self._self_influence[r]
+                else:
+                    ring_normal_influence(
+                        placed_r.collocation, placed_r.normals, placed_s.ring_nodes,
+                        np.full(placed_s.ring_nodes.shape[0], core_sq), matrix[rows, cols],
+                    )
+            kin = placed_r.kinematics
+            onset = self.freestream - kin.point_velocity(placed_r.collocation)
+            rhs[rows] = -np.einsum("ij,ij->i", onset, placed_r.normals)
+        # Newest wake rings (strength = trailing-edge ring's, unknown): add to the TE columns.
+        # Older wake rings: known, to the right-hand side.
+        all_colloc = np.concatenate([p.collocation for p in self._placed])
+        all_normals = np.concatenate([p.normals for p in self._placed])
+        old_wake_velocity = np.zeros((3, n_total))
+        colloc_soa = np.ascontiguousarray(all_colloc.T)
+        for s, surface in enumerate(self.surfaces):
+            wake = state.wakes[s]
+            if wake.n_rows == 0:
+                continue
+            newest = np.empty((n_total, surface.n_span))
+            ring_normal_influence(
+                all_colloc, all_normals, np.ascontiguousarray(wake.nodes[:2]), newest_cores,
+                newest,
+            )
+            te_cols = self._offsets[s] + (surface.n_chord - 1) * surface.n_span + np.arange(
+                surface.n_span
+            )
+            matrix[:, te_cols] += newest
+            if wake.n_rows > 1:
+                older = wake.strengths[1:]
+                span, chord = net_segment_strengths(older)
+                lattice_velocities(
+                    colloc_soa,
+                    np.ascontiguousarray(np.moveaxis(wake.nodes[1:], -1, 0)),
+                    span, chord, np.full(wake.n_rows, wake_core_sq), old_wake_velocity,
+                )
+        rhs -= np.einsum("ji,ij->i", old_wake_velocity, all_normals)
+        with _BLAS.limit(limits=1, user_api="blas"):
+            gamma = np.linalg.solve(matrix, rhs)
+        circulation = []
+        for s, surface in enumerate(self.surfaces):
+            g = gamma[self._offsets[s] : self._offsets[s + 1]].reshape(
+                surface.n_chord, surface.n_span
+            )
+            circulation.append(g)
+            state.wakes[s].set_newest_strength(g[-1])
+        return circulation
+
+    def _combined_lattice(
+        self, s: int, circulation: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Surface s and its wake as one lattice: nodes (3, R+1, C+1), net strengths, cores."""
+        wake = self._require_state().wakes[s]
+        nodes = np.concatenate([self._placed[s].ring_nodes, wake.nodes[1:]], axis=0)
+        strengths = np.concatenate([circulation, wake.strengths], axis=0)
+        span, chord = net_segment_strengths(strengths)
+        n_bound_rows = circulation.shape[0] + 1
+        cores = np.full(nodes.shape[0], self.wake_core_radius**2)
+        cores[:n_bound_rows] = self.bound_core_radius**2
+        return np.ascontiguousarray(np.moveaxis(nodes, -1, 0)), span, chord, cores
+
+    def _add_lattice_velocity(
+        self, targets: FloatArray, s: int, circulation: FloatArray, out: FloatArray,
+        wake_targets: FloatArray | None = None, wake_out: FloatArray | None = None,
+    ) -> None:
+        """Velocity induced by surface s and its wake at ``targets`` (and ``wake_targets``).
+
+        Wake nodes (``wake_targets``) see every segment, bound ones included, through the wake
+        core: a wing that cuts through its wake (hover, wings meeting at the top of a stroke)
+        then moves the wake's nodes with bounded velocities instead of flinging them away.
+        """
+        nodes, span, chord, cores = self._combined_lattice(s, circulation)
+        lattice_velocities(targets, nodes, span, chord, cores, out)
+        if wake_targets is not None and wake_out is not None:
+            wake_cores = np.full_like(cores, self.wake_core_radius**2)
+            lattice_velocities(wake_targets, nodes, span, chord, wake_cores, wake_out)
+
+    def _flow_velocities(
+        self, state: VortexLatticeState
+    ) -> tuple[list[tuple[FloatArray, FloatArray]], list[FloatArray]]:
+        """Induced velocity at every bound segment midpoint and, for a free wake, wake node."""
+        pieces: list[FloatArray] = []
+        for placed in self._placed:
+            span_mid, _, chord_mid, _ = segment_midpoints_and_vectors(placed.ring_nodes)
+            pieces += [span_mid.reshape(-1, 3), chord_mid.reshape(-1, 3)]
+        targets = np.ascontiguousarray(np.concatenate(pieces).T)
+        induced = np.zeros_like(targets)
+        wake_targets = wake_induced = None
+        if self.wake_model == "free":
+            wake_targets = np.ascontiguousarray(
+                np.concatenate([w.nodes.reshape(-1, 3) for w in state.wakes]).T
+            )
+            wake_induced = np.zeros_like(wake_targets)
+        for s in range(self.n_surfaces):
+            self._add_lattice_velocity(
+                targets, s, state.circulation[s], induced, wake_targets, wake_induced
+            )
+        if wake_induced is not None:
+            induced = np.concatenate([induced, wake_induced], axis=1)
+        induced = induced.T
+        segment_velocity = []
+        start = 0
+        for placed in self._placed:
+            nc1, ns1 = placed.ring_nodes.shape[:2]
+            n_span_seg, n_chord_seg = nc1 * (ns1 - 1), (nc1 - 1) * ns1
+            v_span = induced[start : start + n_span_seg].reshape(nc1, ns1 - 1, 3)
+            start += n_span_seg
+            v_chord = induced[start : start + n_chord_seg].reshape(nc1 - 1, ns1, 3)
+            start += n_chord_seg
+            segment_velocity.append((v_span, v_chord))
+        wake_velocity = []
+        for wake in state.wakes:
+            if self.wake_model == "free":
+                n = wake.nodes.shape[0] * wake.nodes.shape[1]
+                v = induced[start : start + n].reshape(wake.nodes.shape) + self.freestream
+                start += n
+            else:
+                v = np.broadcast_to(self.freestream, wake.nodes.shape).copy()
+            wake_velocity.append(v)
+        return segment_velocity, wake_velocity
+
+    def _loads(
+        self,
+        s: int,
+        circulation: FloatArray,
+        rate: FloatArray,
+        induced: tuple[FloatArray, FloatArray],
+    ) -> SurfaceLoads:
+        surface = self.surfaces[s]
+        placed = self._placed[s]
+        kin = placed.kinematics
+        nc, ns = surface.n_chord, surface.n_span
+        wake = self._require_state().wakes[s]
+        # Net strengths of the bound segments, the trailing-edge row including the wake's
+        # first ring (zero under the implicit Kutta condition).
+        strengths = np.concatenate([circulation, wake.strengths[:1]], axis=0)
+        span_net, chord_net = net_segment_strengths(strengths)
+        span_net, chord_net = span_net[: nc + 1], chord_net[:nc]
+        span_mid, span_vec, chord_mid, chord_vec = segment_midpoints_and_vectors(placed.ring_nodes)
+        v_span = self.freestream + induced[0] - kin.point_velocity(span_mid)
+        v_chord = self.freestream + induced[1] - kin.point_velocity(chord_mid)
+        f_span = self.density * span_net[..., None] * np.cross(v_span, span_vec)
+        f_chord = self.density * chord_net[..., None] * np.cross(v_chord, chord_vec)
+        normals = placed.normals.reshape(nc, ns, 3)
+        areas = surface.areas
+        f_unsteady = self.density * (rate * areas)[..., None] * normals
+        # Per-panel forces: a panel owns its leading (quarter-chord) bound segment, half of
+        # each chordwise segment beside it, and its unsteady term; the last panel row also
+        # owns the trailing-edge segment.
+        panel = f_unsteady + f_span[:nc]
+        panel[-1] += f_span[nc]
+        panel += 0.5 * (f_chord[:, :-1] + f_chord[:, 1:])
+        panel[:, 0] += 0.5 * f_chord[:, 0]
+        panel[:, -1] += 0.5 * f_chord[:, -1]
+        origin = np.asarray(kin.position, dtype=float)
+        corners = kin.to_inertial(surface.nodes)
+        centroids = 0.25 * (
+            corners[:-1, :-1] + corners[:-1, 1:] + corners[1:, :-1] + corners[1:, 1:]
+        )
+        # Exact total moment: each segment force at its midpoint, the unsteady term at the
+        # panel centroid.
+        moment = (
+            np.cross(span_mid - origin, f_span).sum(axis=(0, 1))
+            + np.cross(chord_mid - origin, f_chord).sum(axis=(0, 1))
+            + np.cross(centroids - origin, f_unsteady).sum(axis=(0, 1))
+        )
+        pressure_jump = np.einsum("ijk,ijk->ij", panel, normals) / areas
+        return SurfaceLoads(
+            force=panel.sum(axis=(0, 1)),
+            moment=moment,
+            panel_forces=panel,
+            panel_points=span_mid[:nc],
+            pressure_jump=pressure_jump,
+        )
+
+    def _zero_loads(self, surface: LiftingSurface, placed: _Placed) -> SurfaceLoads:
+        shape = (surface.n_chord, surface.n_span)
+        return SurfaceLoads(
+            force=np.zeros(3),
+            moment=np.zeros(3),
+            panel_forces=np.zeros((*shape, 3)),
+            panel_points=placed.kinematics.to_inertial(surface.collocation),
+            pressure_jump=np.zeros(shape),
+        )

@@ -1,0 +1,118 @@
+"""``papilio plot DIR``: redraw a run's figures from DIR/results.nc into DIR/figures/.
+
+Usage::
+
+    papilio plot DIR [--out FIGDIR] [--vertical-axis z|y]
+
+Draws every figure the dataset supports (:func:`papilio.viz.figures.plot_all`); when the run
+also wrote VTK files (``DIR/vtk/wings.pvd``, ``wake.pvd``, ``body.pvd``), the last saved step
+is drawn as a 3D view of wings and wake (``wings_and_wake.png``). Prints one line per file.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from papilio.errors import ConfigError
+
+
+def _last_snapshot(vtk_dir: Path) -> Any:
+    """The last saved step of DIR/vtk as a Snapshot, or None when there is none."""
+    from papilio.io.vtk import read_pvd
+    from papilio.viz.scene import snapshot_from_vtk
+
+    wings_pvd = vtk_dir / "wings.pvd"
+    if not wings_pvd.is_file():
+        return None
+    entries = read_pvd(wings_pvd)
+    if not entries:
+        return None
+    last = entries[-1]
+
+    def matching(series: str) -> Path | None:
+        pvd = vtk_dir / f"{series}.pvd"
+        if not pvd.is_file():
+            return None
+        same = [e for e in read_pvd(pvd) if e.time == last.time]
+        return vtk_dir / same[-1].file if same else None
+
+    return snapshot_from_vtk(vtk_dir / last.file, matching("wake"), matching("body"), last.time)
+
+
+def load_results(directory: str | Path) -> Any:
+    """Open DIR/results.nc as an xarray Dataset (loaded into memory).
+
+    Parameters
+    ----------
+    directory
+        The run folder.
+
+    Returns
+    -------
+    xarray.Dataset
+        The results.
+
+    Raises
+    ------
+    ConfigError
+        If the folder or its results.nc is missing or is not a results dataset.
+    """
+    import xarray as xr
+
+    run_dir = Path(directory)
+    if not run_dir.is_dir():
+        raise ConfigError(f"DIR = {str(run_dir)!r}: no such folder (give a run folder)")
+    results = run_dir / "results.nc"
+    if not results.is_file():
+        raise ConfigError(f"{results}: missing (run `papilio run` into this folder first)")
+    try:
+        with xr.open_dataset(results) as ds:
+            data = ds.load()
+    except Exception as err:  # noqa: BLE001  (any reader failure is a bad file)
+        raise ConfigError(f"{results}: not a readable netCDF results file ({err})") from err
+    if "time" not in data.dims:
+        raise ConfigError(f"{results}: not a papilio results dataset (no 'time' dimension)")
+    return data
+
+
+def run_plot(args: argparse.Namespace) -> int:
+    """Handler of ``papilio plot``: returns 0 after writing the figures."""
+    from papilio.viz.figures import plot_all
+
+    data = load_results(args.dir)
+    out = Path(args.out) if args.out else Path(args.dir) / "figures"
+    try:
+        snapshot = _last_snapshot(Path(args.dir) / "vtk")
+    except Exception as err:  # noqa: BLE001  (a damaged VTK folder must not stop the plots)
+        print(f"papilio: warning: VTK files not drawn ({err})")
+        snapshot = None
+    paths = plot_all(data, out, snapshot=snapshot, vertical_axis=args.vertical_axis)
+    if not paths:
+        raise ConfigError(f"{Path(args.dir) / 'results.nc'}: has none of the plotted variables")
+    for p in paths:
+        print(p)
+    return 0
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``plot`` subcommand.
+
+    Parameters
+    ----------
+    subparsers
+        The ``add_subparsers`` object of the top-level parser.
+    """
+    parser = subparsers.add_parser(
+        "plot",
+        help="redraw a run's figures from DIR/results.nc into DIR/figures/",
+        description=__doc__.splitlines()[0] if __doc__ else None,
+    )
+    parser.add_argument("dir", metavar="DIR", help="run folder holding results.nc")
+    parser.add_argument("--out", default=None, help="figure folder (default DIR/figures)")
+    parser.add_argument(
+        "--vertical-axis", choices=("z", "y"), default="z",
+        help="axis drawn upward in the 3D wing/wake view (y for laboratory-frame VTK files)",
+    )
+    parser.set_defaults(handler=run_plot)

@@ -1,0 +1,621 @@
+"""Case files: TOML -> typed, validated configuration, before any computation.
+
+Every problem a user can put in a case file raises :class:`papilio.errors.ConfigError` with one
+message naming the key path, the value and what is allowed. Layout (``cases/*.toml``)::
+
+    name = "yokoyama2013_tethered"          # optional (default: the file's stem)
+    description = "..."                     # optional
+    mode = "tethered"                       # tethered | prescribed | free_flight |
+                                            # attitude_prescribed
+    [animal]
+    preset = "parantica_sita_a"             # optional if morphology + kinematics are complete
+    [animal.morphology]                     # optional: overrides merged into the preset's
+    ...                                     #   [morphology] table, or a complete new animal
+                                            #   (papilio.morphology.Butterfly.from_mapping)
+    [animal.kinematics]                     # optional: same for [kinematics]
+    ...                                     #   (papilio.kinematics.kinematics_from_mapping);
+                                            #   each angle table may state `order = n`, which
+                                            #   must equal its number of harmonics
+    [flow]
+    speed_m_s = 1.0                         # u0, wind-tunnel speed (air moves along +x lab)
+    density_kg_m3 = 1.184                   # default seed 001's air at 25 C
+    kinematic_viscosity_m2_s = 1.54e-5      # default seed 001's air at 25 C
+    gravity_m_s2 = 9.80665                  # default standard gravity
+    [thorax]
+    trajectory = "fixed"                    # fixed | fourier | seed001_default | body_rotation
+    pitch_deg = 20.0                        # fixed: theta_t; seed001_default: its mean
+    velocity_m_s = [0.0, 0.0]               # fourier / fixed: constant drift (lab x, y)
+    initial_velocity_m_s = [0.0, 0.0]       # attitude_prescribed: thorax COM velocity at t0
+    [thorax.x_t]   mean_m, amplitudes_m, phases_deg|phases_rad, order (fourier; all optional)
+    [thorax.y_t]   same
+    [thorax.theta_t]  mean_deg|mean_rad, amplitudes_deg|_rad, phases_deg|_rad, order
+    [aerodynamics]
+    model = "vlm"                           # vlm | quasi_steady | none
+    wake = "rigid"                          # free | rigid | none   (vlm)
+    n_chord = 4                             # panels per wing, chordwise (>= 1)
+    n_span = 8                              # spanwise (>= 2)
+    max_wake_age_periods = 2.0              # optional: wake kept this many flaps
+    tip_chord_fraction = 0.02               # see papilio.simulate.aero_setup
+    added_mass = false                      # quasi_steady only
+    rotational = false                      # quasi_steady only
+    [time]
+    flaps = 3                               # simulated flaps (free flight: after release)
+    steps_per_flap = 100                    # or dt_s; dt must be <= T / 10
+    integrator = "ab2"                      # ab2 | heun
+    [free_flight]                           # free_flight / attitude_prescribed
+    prescribed_flaps = 2                    # free_flight: prescribed flaps before release
+    max_displacement_m = 0.5                # divergence limit for the thorax COM
+    max_attitude_deg = 360.0                # divergence limit for |phi_t|
+    [output]
+    record_every = 1                        # keep every n-th step in results.nc
+
+Modes (seed 001 Table II, seed 003): ``tethered`` needs ``thorax.trajectory = "fixed"``;
+``prescribed`` prescribes the thorax trajectory; ``free_flight`` runs ``prescribed_flaps``
+prescribed flaps and then frees the thorax (``tau_cont1 = 0``) at the start of a downstroke;
+``attitude_prescribed`` prescribes the attitude (``theta_t`` from the trajectory, or from the
+kinematics' body-rotation law with ``trajectory = "body_rotation"``) and frees the translation.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from papilio.errors import ConfigError
+from papilio.kinematics import (
+    FeiYangKinematics,
+    FourierJointKinematics,
+    FourierSeries,
+    kinematics_from_mapping,
+)
+from papilio.morphology import Butterfly, available_presets, preset_data
+from papilio.morphology import _validate as v
+from papilio.simulate.aero_setup import AERO_MODELS, WAKE_MODELS
+from papilio.simulate.loop import INTEGRATORS
+from papilio.simulate.motion import ThoraxTrajectory, seed001_default_trajectory
+
+#: ``mode`` values.
+MODES: tuple[str, ...] = ("tethered", "prescribed", "free_flight", "attitude_prescribed")
+#: ``thorax.trajectory`` values.
+TRAJECTORIES: tuple[str, ...] = ("fixed", "fourier", "seed001_default", "body_rotation")
+
+_TOP_KEYS = ["name", "description", "mode", "animal", "flow", "thorax", "aerodynamics", "time",
+             "free_flight", "output"]
+
+
+@dataclass(frozen=True)
+class FlowConfig:
+    """Air and gravity.
+
+    Attributes
+    ----------
+    speed
+        Wind-tunnel speed ``u0`` [m/s]; the air moves along ``+x`` (lab).
+    density
+        [kg/m^3].
+    kinematic_viscosity
+        [m^2/s] (for Re only).
+    gravity
+        [m/s^2], along ``-y`` (lab).
+    """
+
+    speed: float = 0.0
+    density: float = 1.184
+    kinematic_viscosity: float = 1.54e-5
+    gravity: float = 9.80665
+
+
+@dataclass(frozen=True)
+class AeroConfig:
+    """Aerodynamics model choice and mesh.
+
+    Attributes
+    ----------
+    model
+        ``"vlm"``, ``"quasi_steady"`` or ``"none"``.
+    wake
+        ``"free"``, ``"rigid"`` or ``"none"`` (vortex lattice).
+    n_chord, n_span
+        Panels per wing.
+    max_wake_age_periods
+        Wake kept this many flapping periods (None: all).
+    tip_chord_fraction
+        Chord given to the collapsed wing tip (fraction of the largest chord).
+    added_mass, rotational
+        Quasi-steady options.
+    """
+
+    model: str = "vlm"
+    wake: str = "rigid"
+    n_chord: int = 4
+    n_span: int = 8
+    max_wake_age_periods: float | None = None
+    tip_chord_fraction: float = 0.02
+    added_mass: bool = False
+    rotational: bool = False
+
+
+@dataclass(frozen=True)
+class TimeConfig:
+    """Time stepping.
+
+    Attributes
+    ----------
+    flaps
+        Number of simulated flaps (free flight: after the release).
+    steps_per_flap
+        Steps per flapping period (``dt = T / steps_per_flap``).
+    integrator
+        ``"ab2"`` or ``"heun"``.
+    """
+
+    flaps: int = 3
+    steps_per_flap: int = 100
+    integrator: str = "ab2"
+
+
+@dataclass(frozen=True)
+class FreeFlightConfig:
+    """Free-flight options.
+
+    Attributes
+    ----------
+    prescribed_flaps
+        Prescribed flaps before the release (the steady periodic state of seed 001 Sec. IV).
+    max_displacement
+        Divergence limit [m] of the thorax COM's distance from its position at the release.
+    max_attitude
+        Divergence limit [rad] of ``|phi_t|``.
+    """
+
+    prescribed_flaps: int = 2
+    max_displacement: float = 0.5
+    max_attitude: float = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class Case:
+    """A validated case.
+
+    Attributes
+    ----------
+    name, description
+        Labels.
+    mode
+        One of :data:`MODES`.
+    preset
+        Preset name or ``""``.
+    butterfly
+        The animal.
+    kinematics
+        Joint kinematics.
+    flow
+        Air and gravity.
+    thorax
+        Prescribed thorax trajectory (lab frame).
+    thorax_law
+        The ``thorax.trajectory`` value.
+    initial_velocity
+        Thorax COM velocity ``(v_x, v_y)`` [m/s] at the start of an attitude-prescribed run
+        (None: the trajectory's).
+    aerodynamics
+        Aerodynamics choice.
+    time
+        Stepping.
+    free_flight
+        Free-flight options.
+    record_every
+        Keep every n-th step.
+    source
+        File the case came from ("" if built in memory).
+    """
+
+    name: str
+    description: str
+    mode: str
+    preset: str
+    butterfly: Butterfly
+    kinematics: FourierJointKinematics | FeiYangKinematics
+    flow: FlowConfig
+    thorax: ThoraxTrajectory
+    thorax_law: str
+    initial_velocity: tuple[float, float] | None
+    aerodynamics: AeroConfig
+    time: TimeConfig
+    free_flight: FreeFlightConfig
+    record_every: int = 1
+    source: str = ""
+
+    @property
+    def period(self) -> float:
+        """Flapping period ``T`` [s]."""
+        return float(self.kinematics.period)
+
+    @property
+    def dt(self) -> float:
+        """Time step [s]."""
+        return self.period / self.time.steps_per_flap
+
+    def with_flaps(self, flaps: int) -> Case:
+        """The same case with another number of flaps (``--flaps``)."""
+        if isinstance(flaps, bool) or not isinstance(flaps, int) or flaps < 1:
+            raise ConfigError(f"--flaps = {flaps!r}: must be an integer >= 1")
+        return replace(self, time=replace(self.time, flaps=flaps))
+
+    def with_time(self, **changes: Any) -> Case:
+        """The same case with changed :class:`TimeConfig` fields."""
+        return replace(self, time=replace(self.time, **changes))
+
+
+# ---------------------------------------------------------------------------- loading
+def load_case(path: str | Path) -> Case:
+    """Read and validate a case file.
+
+    Parameters
+    ----------
+    path
+        A TOML file.
+
+    Raises
+    ------
+    papilio.errors.ConfigError
+        Unreadable file, bad TOML or any invalid value (the message names the key path).
+    """
+    p = Path(path)
+    try:
+        text = p.read_bytes()
+    except OSError as err:
+        raise ConfigError(f"case file {str(p)!r}: cannot be read ({err.strerror})") from None
+    try:
+        data = tomllib.loads(text.decode("utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise ConfigError(f"case file {str(p)!r}: not valid TOML ({err})") from None
+    return case_from_mapping(data, default_name=p.stem, source=str(p))
+
+
+def case_from_mapping(
+    data: Mapping[str, Any], default_name: str = "case", source: str = ""
+) -> Case:
+    """Validate a case given as a mapping (the parsed TOML).
+
+    Parameters
+    ----------
+    data
+        The case.
+    default_name
+        Name used when the case has none.
+    source
+        Where it came from (for the results' attributes).
+    """
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"case = {data!r}: must be a table (mapping)")
+    v.check_keys(data, "", ["mode"], [k for k in _TOP_KEYS if k != "mode"])
+    name = v.get_str(data, "", "name") if "name" in data else default_name
+    description = v.get_str(data, "", "description") if "description" in data else ""
+    mode = v.get_str(data, "", "mode")
+    if mode not in MODES:
+        raise ConfigError(f"mode = {mode!r}: must be one of {', '.join(MODES)}")
+    preset, butterfly, kinematics = _animal(_table(data, "", "animal", required=True))
+    flow = _flow(_table(data, "", "flow"))
+    aero = _aero(_table(data, "", "aerodynamics"))
+    time = _time(_table(data, "", "time"), kinematics.period)
+    free = _free_flight(_table(data, "", "free_flight"), mode)
+    thorax, law, v0 = _thorax(_table(data, "", "thorax"), mode, kinematics)
+    out_t = _table(data, "", "output")
+    v.check_keys(out_t, "output", [], ["record_every"])
+    record_every = _int(out_t, "output", "record_every", 1, lower=1) if out_t else 1
+    return Case(name=name, description=description, mode=mode, preset=preset,
+                butterfly=butterfly, kinematics=kinematics, flow=flow, thorax=thorax,
+                thorax_law=law, initial_velocity=v0, aerodynamics=aero, time=time,
+                free_flight=free, record_every=record_every, source=source)
+
+
+# ---------------------------------------------------------------------------- helpers
+def _table(data: Mapping[str, Any], path: str, key: str, required: bool = False
+           ) -> Mapping[str, Any]:
+    if key not in data:
+        if required:
+            raise ConfigError(f"{v.join(path, key)}: missing; this table is required")
+        return {}
+    return v.get_table(data, path, key)
+
+
+def _int(table: Mapping[str, Any], path: str, key: str, default: int, lower: int | None = None,
+         upper: int | None = None) -> int:
+    if key not in table:
+        return default
+    value = table[key]
+    name = v.join(path, key)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ConfigError(f"{name} = {value!r}: must be an integer")
+    if lower is not None and value < lower:
+        raise ConfigError(f"{name} = {value!r}: must be an integer >= {lower}")
+    if upper is not None and value > upper:
+        raise ConfigError(f"{name} = {value!r}: must be an integer <= {upper}")
+    return int(value)
+
+
+def _float(table: Mapping[str, Any], path: str, key: str, default: float, **kw: Any) -> float:
+    return v.get_float(table, path, key, **kw) if key in table else default
+
+
+def _choice(table: Mapping[str, Any], path: str, key: str, default: str,
+            allowed: tuple[str, ...]) -> str:
+    if key not in table:
+        return default
+    value = v.get_str(table, path, key)
+    if value not in allowed:
+        raise ConfigError(f"{v.join(path, key)} = {value!r}: must be one of {', '.join(allowed)}")
+    return value
+
+
+def _unit_variants(key: str) -> list[str]:
+    for suffix in ("_rad", "_deg"):
+        if key.endswith(suffix):
+            stem = key[: -len(suffix)]
+            return [stem + "_rad", stem + "_deg"]
+    return [key]
+
+
+def merge_tables(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """Deep merge of ``override`` into a copy of ``base`` (preset + case overrides).
+
+    A key given in degrees replaces the same quantity given in radians and vice versa
+    (``mean_deg`` replaces ``mean_rad``).
+    """
+    out = copy.deepcopy(dict(base))
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge_tables(out[key], value)
+            continue
+        for variant in _unit_variants(key):
+            out.pop(variant, None)
+        out[key] = copy.deepcopy(value)
+    return out
+
+
+def _strip_orders(kin: Mapping[str, Any], path: str) -> dict[str, Any]:
+    """Check and remove the optional ``order`` keys of the angle tables."""
+    out = dict(kin)
+    for name, table in kin.items():
+        if isinstance(table, Mapping) and "order" in table:
+            p = v.join(path, name)
+            order = _int(table, p, "order", 0, lower=0)
+            t = dict(table)
+            del t["order"]
+            for key in ("amplitudes_rad", "amplitudes_deg"):
+                if key in t and isinstance(t[key], list) and len(t[key]) != order:
+                    raise ConfigError(
+                        f"{p}.order = {order}: does not match {p}.{key} = {t[key]!r} "
+                        f"({len(t[key])} harmonics); give {order} amplitudes and phases"
+                    )
+            out[name] = t
+    return out
+
+
+def _animal(table: Mapping[str, Any]) -> tuple[str, Butterfly, Any]:
+    path = "animal"
+    v.check_keys(table, path, [], ["preset", "morphology", "kinematics"])
+    preset = ""
+    morph: Mapping[str, Any] = {}
+    kin: Mapping[str, Any] = {}
+    if "preset" in table:
+        preset = v.get_str(table, path, "preset")
+        names = available_presets()
+        if preset not in names:
+            raise ConfigError(f"animal.preset = {preset!r}: unknown preset; available: "
+                              f"{', '.join(names)}")
+        raw = preset_data(preset)
+        morph, kin = raw.get("morphology", {}), raw.get("kinematics", {})
+    if "morphology" in table:
+        morph = merge_tables(morph, v.get_table(table, path, "morphology"))
+    if "kinematics" in table:
+        override = v.get_table(table, path, "kinematics")
+        if "law" in override and override.get("law") != kin.get("law", "fourier"):
+            kin = {}  # another law: the preset's table does not apply
+        kin = merge_tables(kin, override)
+    if not morph:
+        raise ConfigError("animal: give animal.preset or a complete [animal.morphology] table")
+    if not kin:
+        raise ConfigError("animal: give animal.preset or a complete [animal.kinematics] table")
+    butterfly = Butterfly.from_mapping(morph, name=preset or "custom", path="animal.morphology")
+    kin = _strip_orders(kin, "animal.kinematics")
+    kinematics = kinematics_from_mapping(kin, path="animal.kinematics")
+    if butterfly.fused_abdomen:
+        ta = kinematics.joint_kinematics().theta_a
+        if ta.mean != 0.0 or any(a != 0.0 for a in ta.amplitudes):
+            raise ConfigError("animal.kinematics.theta_a: must be 0 for an animal with "
+                              "animal.morphology.fused_abdomen = true")
+    return preset, butterfly, kinematics
+
+
+def _flow(table: Mapping[str, Any]) -> FlowConfig:
+    p = "flow"
+    v.check_keys(table, p, [], ["speed_m_s", "density_kg_m3", "kinematic_viscosity_m2_s",
+                                "gravity_m_s2"])
+    d = FlowConfig()
+    return FlowConfig(
+        speed=_float(table, p, "speed_m_s", d.speed, nonnegative=True, upper=100.0, unit="m/s"),
+        density=_float(table, p, "density_kg_m3", d.density, positive=True, unit="kg/m^3"),
+        kinematic_viscosity=_float(table, p, "kinematic_viscosity_m2_s", d.kinematic_viscosity,
+                                   positive=True, unit="m^2/s"),
+        gravity=_float(table, p, "gravity_m_s2", d.gravity, nonnegative=True, unit="m/s^2"),
+    )
+
+
+def _aero(table: Mapping[str, Any]) -> AeroConfig:
+    p = "aerodynamics"
+    v.check_keys(table, p, [], ["model", "wake", "n_chord", "n_span", "max_wake_age_periods",
+                                "tip_chord_fraction", "added_mass", "rotational"])
+    d = AeroConfig()
+    model = _choice(table, p, "model", d.model, AERO_MODELS)
+    wake = _choice(table, p, "wake", d.wake, WAKE_MODELS)
+    age = (v.get_float(table, p, "max_wake_age_periods", positive=True, unit="periods")
+           if "max_wake_age_periods" in table else None)
+    flags = {}
+    for k in ("added_mass", "rotational"):
+        flags[k] = v.get_bool(table, p, k) if k in table else False
+        if flags[k] and model != "quasi_steady":
+            raise ConfigError(f"{p}.{k} = true: only for aerodynamics.model = 'quasi_steady' "
+                              f"(model is {model!r})")
+    return AeroConfig(
+        model=model, wake=wake,
+        n_chord=_int(table, p, "n_chord", d.n_chord, lower=1, upper=64),
+        n_span=_int(table, p, "n_span", d.n_span, lower=2, upper=128),
+        max_wake_age_periods=age,
+        tip_chord_fraction=_float(table, p, "tip_chord_fraction", d.tip_chord_fraction,
+                                  nonnegative=True, upper=0.2),
+        **flags,
+    )
+
+
+def _time(table: Mapping[str, Any], period: float) -> TimeConfig:
+    p = "time"
+    v.check_keys(table, p, [], ["flaps", "steps_per_flap", "dt_s", "integrator"])
+    d = TimeConfig()
+    flaps = _int(table, p, "flaps", d.flaps, lower=1, upper=10000)
+    if "steps_per_flap" in table and "dt_s" in table:
+        raise ConfigError(f"{p}.dt_s = {table['dt_s']!r}: give either time.dt_s or "
+                          "time.steps_per_flap, not both")
+    if "dt_s" in table:
+        dt = v.get_float(table, p, "dt_s", positive=True, unit="s")
+        if dt > period / 10.0 * (1 + 1e-12):
+            raise ConfigError(f"{p}.dt_s = {dt!r}: must be <= a tenth of the flapping period "
+                              f"T / 10 = {period / 10.0:.6g} s")
+        n = period / dt
+        steps = round(n)
+        if abs(n - steps) > 1e-6 * n:
+            raise ConfigError(f"{p}.dt_s = {dt!r}: must divide the period T = {period:.6g} s "
+                              f"into whole steps (T / dt = {n:.6g}); or use time.steps_per_flap")
+    else:
+        steps = _int(table, p, "steps_per_flap", d.steps_per_flap, lower=1)
+        if steps < 10:
+            raise ConfigError(f"{p}.steps_per_flap = {steps!r}: the time step T / {steps} is "
+                              "above a tenth of the flapping period; must be >= 10")
+    integrator = _choice(table, p, "integrator", d.integrator, INTEGRATORS)
+    return TimeConfig(flaps=flaps, steps_per_flap=int(steps), integrator=integrator)
+
+
+def _free_flight(table: Mapping[str, Any], mode: str) -> FreeFlightConfig:
+    p = "free_flight"
+    v.check_keys(table, p, [], ["prescribed_flaps", "max_displacement_m", "max_attitude_deg"])
+    if table and mode not in ("free_flight", "attitude_prescribed"):
+        raise ConfigError(f"{p}: only for mode = 'free_flight' or 'attitude_prescribed' "
+                          f"(mode is {mode!r})")
+    d = FreeFlightConfig()
+    return FreeFlightConfig(
+        prescribed_flaps=_int(table, p, "prescribed_flaps", d.prescribed_flaps, lower=0,
+                              upper=1000),
+        max_displacement=_float(table, p, "max_displacement_m", d.max_displacement,
+                                positive=True, unit="m"),
+        max_attitude=math.radians(_float(table, p, "max_attitude_deg",
+                                         math.degrees(d.max_attitude), positive=True,
+                                         upper=3600.0, unit="deg")),
+    )
+
+
+def _series(table: Mapping[str, Any], path: str, unit: str) -> FourierSeries:
+    """A Fourier series of the thorax: ``mean_*``, ``amplitudes_*``, ``phases_*``, ``order``."""
+    if unit == "m":
+        value_keys = {"mean": ["mean_m"], "amplitudes": ["amplitudes_m"]}
+    else:
+        value_keys = {"mean": ["mean_rad", "mean_deg"],
+                      "amplitudes": ["amplitudes_rad", "amplitudes_deg"]}
+    phase_keys = ["phases_rad", "phases_deg"]
+    allowed = [k for ks in value_keys.values() for k in ks] + phase_keys + ["order"]
+    v.check_keys(table, path, [], allowed)
+
+    def one(keys: list[str]) -> str | None:
+        given = [k for k in keys if k in table]
+        if len(given) > 1:
+            raise ConfigError(f"{v.join(path, given[1])} = {table[given[1]]!r}: give only one "
+                              f"of {', '.join(keys)}")
+        return given[0] if given else None
+
+    def scale(key: str) -> float:
+        return math.pi / 180.0 if key.endswith("_deg") else 1.0
+
+    k = one(value_keys["mean"])
+    mean = scale(k) * v.get_float(table, path, k) if k else 0.0
+    k = one(value_keys["amplitudes"])
+    amps = [scale(k) * x for x in v.get_float_list(table, path, k)] if k else []
+    kp = one(phase_keys)
+    phases = [scale(kp) * x for x in v.get_float_list(table, path, kp)] if kp else []
+    if kp is None:
+        phases = [0.0] * len(amps)
+    if len(phases) != len(amps):
+        raise ConfigError(f"{v.join(path, kp or 'phases_deg')} = {table.get(kp)!r}: "
+                          f"{len(phases)} phases for {len(amps)} amplitudes; need one per "
+                          "harmonic")
+    if "order" in table:
+        order = _int(table, path, "order", 0, lower=0)
+        if order != len(amps):
+            raise ConfigError(f"{path}.order = {order}: does not match the {len(amps)} "
+                              f"harmonics given in {path}.{k or 'amplitudes'}")
+    return FourierSeries(mean, tuple(amps), tuple(phases))
+
+
+def _pair(table: Mapping[str, Any], path: str, key: str, unit: str) -> tuple[float, float]:
+    x = v.get_float_list(table, path, key, length=2, unit=unit)
+    return (x[0], x[1])
+
+
+def _thorax(table: Mapping[str, Any], mode: str, kinematics: Any
+            ) -> tuple[ThoraxTrajectory, str, tuple[float, float] | None]:
+    p = "thorax"
+    v.check_keys(table, p, [], ["trajectory", "pitch_deg", "velocity_m_s",
+                                "initial_velocity_m_s", "x_t", "y_t", "theta_t"])
+    default_law = "fixed" if mode == "tethered" else "seed001_default"
+    law = _choice(table, p, "trajectory", default_law, TRAJECTORIES)
+    f = 1.0 / kinematics.period
+    if mode == "tethered" and law != "fixed":
+        raise ConfigError(f"thorax.trajectory = {law!r}: a tethered run needs 'fixed' "
+                          "(the thorax is held still)")
+    for key in ("x_t", "y_t", "theta_t"):
+        if key in table and law != "fourier":
+            raise ConfigError(f"thorax.{key}: only with thorax.trajectory = 'fourier' "
+                              f"(trajectory is {law!r})")
+    if "initial_velocity_m_s" in table and mode != "attitude_prescribed":
+        raise ConfigError("thorax.initial_velocity_m_s: only for mode = 'attitude_prescribed' "
+                          f"(mode is {mode!r}; free flight starts from the prescribed state)")
+    pitch = math.radians(_float(table, p, "pitch_deg", 20.0, lower=-180.0, upper=180.0,
+                                unit="deg"))
+    velocity = _pair(table, p, "velocity_m_s", "m/s") if "velocity_m_s" in table else (0.0, 0.0)
+    if law in ("seed001_default", "body_rotation") and "velocity_m_s" in table:
+        raise ConfigError(f"thorax.velocity_m_s: only with thorax.trajectory = 'fixed' or "
+                          f"'fourier' (trajectory is {law!r})")
+    if law == "fixed":
+        traj = ThoraxTrajectory(frequency=f, pitch=FourierSeries(pitch), velocity=velocity)
+        if mode == "tethered" and velocity != (0.0, 0.0):
+            raise ConfigError(f"thorax.velocity_m_s = {list(velocity)!r}: must be [0, 0] for "
+                              "a tethered run")
+    elif law == "seed001_default":
+        traj = seed001_default_trajectory(f, mean_pitch=pitch)
+    elif law == "fourier":
+        series = {}
+        for key, unit in (("x_t", "m"), ("y_t", "m"), ("theta_t", "rad")):
+            sub = v.get_table(table, p, key) if key in table else {}
+            series[key] = _series(sub, v.join(p, key), unit)
+        if "theta_t" not in table and "pitch_deg" in table:
+            series["theta_t"] = FourierSeries(pitch)
+        traj = ThoraxTrajectory(frequency=f, x=series["x_t"], y=series["y_t"],
+                                pitch=series["theta_t"], velocity=velocity)
+    else:  # body_rotation
+        if not hasattr(kinematics, "body_pitch"):
+            raise ConfigError("thorax.trajectory = 'body_rotation': needs a kinematics law with "
+                              "a body rotation (animal.kinematics.law = 'fei_yang')")
+        law_fn = kinematics.body_pitch
+
+        def pitch_law(t: float) -> tuple[float, float, float]:
+            a, b, c = law_fn(t)
+            return float(a), float(b), float(c)
+
+        traj = ThoraxTrajectory(frequency=f, pitch=pitch_law)
+    v0 = (_pair(table, p, "initial_velocity_m_s", "m/s")
+          if "initial_velocity_m_s" in table else None)
+    return traj, law, v0

@@ -1,0 +1,118 @@
+"""Building the aerodynamics model of a run: wing lattices and the model of the case.
+
+Wing lattices
+-------------
+Both wings share :meth:`papilio.morphology.Butterfly.wing_nodes` (each in its own wing frame,
+which is the surface frame). The fitted planform closes to a point at the tip (zero tip
+chord): every node of the tip column coincides. The vortex-lattice kernels then meet
+zero-length segments whose midpoints coincide with their own end nodes, and a 0/0 appears in
+the tip panels' loads (seen as NaN after a few steps of a flapping run, rigid and free wake
+alike; reported to the lead). Until the lattice handles it, :func:`wing_lattice` opens the tip
+column to a short chord ``tip_chord_fraction`` (default 2%) of the largest chord, centred on
+the tip point along the neighbouring column's chord direction: the wing area changes by less
+than ``tip_chord_fraction / (2 n_span)`` of itself.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from papilio.aero.interface import AerodynamicModel
+from papilio.errors import ConfigError
+from papilio.morphology import Butterfly
+from papilio.simulate.null import NullAerodynamics
+
+FloatArray = NDArray[np.float64]
+
+#: ``aerodynamics.model`` values.
+AERO_MODELS: tuple[str, ...] = ("vlm", "quasi_steady", "none")
+#: ``aerodynamics.wake`` values (vortex lattice).
+WAKE_MODELS: tuple[str, ...] = ("free", "rigid", "none")
+
+
+def wing_lattice(
+    butterfly: Butterfly, n_chord: int, n_span: int, tip_chord_fraction: float = 0.02,
+    spacing: str = "uniform",
+) -> FloatArray:
+    """Panel nodes ``(n_chord + 1, n_span + 1, 3)`` [m] of a wing in its wing frame.
+
+    Parameters
+    ----------
+    butterfly
+        Gives the planform.
+    n_chord, n_span
+        Chordwise and spanwise panels.
+    tip_chord_fraction
+        Chord given to a collapsed tip column, as a fraction of the largest chord (0 leaves
+        the grid as it is).
+    spacing
+        Spanwise spacing (see :meth:`papilio.morphology.Butterfly.wing_nodes`).
+    """
+    nodes = np.array(butterfly.wing_nodes(n_chord, n_span, spacing=spacing), dtype=float)
+    tip = nodes[:, -1]
+    if tip_chord_fraction > 0 and np.allclose(tip, tip[0], rtol=0, atol=1e-12):
+        chord_max = float(np.max(np.linalg.norm(nodes[-1] - nodes[0], axis=-1)))
+        d = nodes[-1, -2] - nodes[0, -2]
+        d = d / np.linalg.norm(d)
+        s = np.linspace(-0.5, 0.5, n_chord + 1)[:, None]
+        nodes[:, -1] = tip[0] + tip_chord_fraction * chord_max * s * d
+    return nodes
+
+
+def build_aerodynamics(
+    butterfly: Butterfly,
+    model: str,
+    density: float,
+    freestream: FloatArray,
+    *,
+    n_chord: int = 4,
+    n_span: int = 8,
+    wake: str = "rigid",
+    max_wake_age: float | None = None,
+    tip_chord_fraction: float = 0.02,
+    options: dict[str, Any] | None = None,
+) -> AerodynamicModel:
+    """The aerodynamics model of a run, surfaces ``(wing_left, wing_right)``, lab frame.
+
+    Parameters
+    ----------
+    butterfly
+        The animal.
+    model
+        ``"vlm"``, ``"quasi_steady"`` or ``"none"``.
+    density
+        Air density [kg/m^3].
+    freestream
+        (3,) free stream [m/s], lab frame (``(u0, 0, 0)``).
+    n_chord, n_span
+        Panels per wing (quasi-steady: strips = ``n_span``).
+    wake
+        Vortex-lattice wake model.
+    max_wake_age
+        Wake rows older than this [s] are dropped (None: keep all).
+    tip_chord_fraction
+        See :func:`wing_lattice`.
+    options
+        Extra keyword arguments of the model (quasi-steady: ``added_mass``, ``rotational``).
+    """
+    opts = dict(options or {})
+    if model == "none":
+        return NullAerodynamics(2, density, freestream)
+    nodes = wing_lattice(butterfly, n_chord, n_span, tip_chord_fraction)
+    from papilio.aero.vlm import LiftingSurface
+
+    surfaces = [LiftingSurface(nodes.copy(), name="wing_left"),
+                LiftingSurface(nodes.copy(), name="wing_right")]
+    if model == "vlm":
+        from papilio.aero.vlm import VortexLatticeModel
+
+        return VortexLatticeModel(surfaces, density=density, freestream=freestream, wake=wake,
+                                  max_wake_age=max_wake_age, **opts)
+    if model == "quasi_steady":
+        from papilio.aero.quasi_steady import QuasiSteadyModel
+
+        return QuasiSteadyModel(surfaces, density, freestream, **opts)
+    raise ConfigError(f"aerodynamics.model = {model!r}: must be one of {AERO_MODELS}")

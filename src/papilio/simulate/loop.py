@@ -1,0 +1,340 @@
+"""The one step loop behind every run mode (tethered, prescribed, free flight, attitude).
+
+State and partition
+-------------------
+The state is ``(t, q, qd)`` of a multibody system (:mod:`papilio.simulate.system`). A
+:class:`papilio.dynamics.Partition` says which coordinates are free (accelerations solved from
+``M qdd + h = tau``, no control force) and which are prescribed (taken from a
+:class:`~papilio.simulate.motion.PrescribedMotion`; the control force ``tau_cont`` that realizes
+them is an output). Tethered and prescribed runs prescribe everything; free flight frees the
+thorax (seed 001 eq. 5, ``tau_cont1 = 0``); seed 003 frees the translation only. Any other
+split works the same, e.g. a free feathering angle with a spring-damper passed in
+``extra_forces`` (:class:`papilio.dynamics.JointSpringDamper`).
+
+One step ``t_n -> t_{n+1} = t_n + dt`` (explicit, loosely coupled)
+-----------------------------------------------------------------
+1. At ``t_n`` the aerodynamics model has already been advanced to the state ``(q_n, qd_n)``
+   (its :meth:`step` runs once per step, at the step's start state); its loads give
+   ``tau_air,n``.
+2. ``qdd_n`` and ``tau_cont,n`` from the partitioned solve with
+   ``tau = tau_air,n + extra_forces(q_n, qd_n)`` and the prescribed accelerations at ``t_n``.
+3. The free coordinates advance with the fixed-step second-order Adams-Bashforth method of
+   seed 001 (:class:`papilio.dynamics.AdamsBashforth2`; its first step, and the first step
+   after a release, is a Heun step whose corrector reuses ``tau_air,n``: the aerodynamic
+   loads are held over the step). The prescribed coordinates are set to their exact values
+   at ``t_{n+1}``.
+4. The aerodynamics model steps to ``t_{n+1}`` with the new state.
+
+Holding the loads over the step is the explicit coupling used by seed 001 (its flow solver
+and the body equations also exchange once per step); it is consistent with AB2, which uses
+only derivatives at the step's start: the multibody integration error stays O(dt^2) and the
+free-flight refinement test shows second order.
+
+Hooks
+-----
+``loop.add_hook(fn, every=N)`` calls ``fn(loop)`` after the start and after every N-th step,
+once the step's loads and record exist: ``loop.t``, ``loop.q``, ``loop.qd``,
+``loop.coupling.aero`` (e.g. a :class:`papilio.aero.vlm.VortexLatticeModel` with its
+``placed_panel_nodes()`` and ``wakes``) and ``loop.records[-1]`` are current. VTK frames are
+written from such a hook.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from papilio.dynamics import AdamsBashforth2, Heun, Partition
+from papilio.errors import DivergenceError
+from papilio.simulate.coupling import AeroCoupling, CoupledLoads
+from papilio.simulate.motion import PrescribedMotion
+from papilio.simulate.system import MultibodySystem
+
+FloatArray = NDArray[np.float64]
+#: ``force(q, qd) -> tau`` (n,): a known generalized force besides the aerodynamic one.
+ExtraForce = Callable[[FloatArray, FloatArray], FloatArray]
+Hook = Callable[["StepLoop"], None]
+
+INTEGRATORS: tuple[str, ...] = ("ab2", "heun")
+
+
+@dataclass(frozen=True)
+class DivergenceLimits:
+    """When a run is declared diverged (:class:`papilio.errors.DivergenceError`).
+
+    Attributes
+    ----------
+    max_displacement
+        Largest allowed distance [m] of the thorax COM from where the run started.
+    max_attitude
+        Largest allowed ``|phi_t|`` component [rad].
+    """
+
+    max_displacement: float = 1.0
+    max_attitude: float = 4.0 * math.pi
+
+
+@dataclass
+class StepRecord:
+    """What the loop keeps of one instant (the system's own coordinates).
+
+    Attributes
+    ----------
+    t
+        Time [s].
+    q, qd, qdd
+        (n,) coordinates, rates, accelerations.
+    tau_air
+        (n,) aerodynamic generalized force [N, N m].
+    tau_extra
+        (n,) other known generalized forces (springs, dampers) [N, N m].
+    tau_cont
+        (n,) control generalized force (zero on the free coordinates) [N, N m].
+    force
+        (3,) total aerodynamic force [N], lab frame.
+    moment
+        (3,) aerodynamic moment about the thorax COM [N m], lab frame.
+    body_force
+        (4, 3) aerodynamic force per body [N], lab frame.
+    """
+
+    t: float
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+    tau_air: FloatArray
+    tau_extra: FloatArray
+    tau_cont: FloatArray
+    force: FloatArray
+    moment: FloatArray
+    body_force: FloatArray
+
+
+class StepLoop:
+    """Fixed-step simulation of a multibody butterfly coupled with an aerodynamics model.
+
+    Parameters
+    ----------
+    system
+        The multibody system.
+    coupling
+        The aerodynamics coupling (its ``aero`` is the aerodynamics model).
+    motion
+        The prescribed values of all 15 coordinates (used on the prescribed ones).
+    partition
+        Free / prescribed split of the system's coordinates.
+    dt
+        Time step [s] (the aerodynamic step too).
+    extra_forces
+        Known generalized forces ``f(q, qd) -> (n,)`` added to the aerodynamic one.
+    integrator
+        ``"ab2"`` (seed 001, default) or ``"heun"``.
+    limits
+        Divergence limits.
+    record_every
+        Keep one record every this many steps (1: all).
+    """
+
+    def __init__(
+        self,
+        system: MultibodySystem,
+        coupling: AeroCoupling,
+        motion: PrescribedMotion,
+        partition: Partition,
+        dt: float,
+        extra_forces: Sequence[ExtraForce] = (),
+        integrator: str = "ab2",
+        limits: DivergenceLimits | None = None,
+        record_every: int = 1,
+    ) -> None:
+        if partition.n != system.n:
+            raise ValueError(f"partition.n = {partition.n} but the system has {system.n}")
+        if not dt > 0:
+            raise ValueError(f"dt = {dt}: must be > 0")
+        if integrator not in INTEGRATORS:
+            raise ValueError(f"integrator {integrator!r}: must be one of {INTEGRATORS}")
+        self.system = system
+        self.coupling = coupling
+        self.motion = motion
+        self.partition = partition
+        self._p = np.asarray(partition.prescribed, dtype=np.intp)
+        self.dt = float(dt)
+        self.extra_forces = list(extra_forces)
+        self.limits = limits or DivergenceLimits()
+        self.record_every = int(record_every)
+        self.integrator_name = integrator
+        self._stepper = (AdamsBashforth2 if integrator == "ab2" else Heun)(self._acceleration)
+        self.records: list[StepRecord] = []
+        self._hooks: list[tuple[int, Hook]] = []
+        self.t = math.nan
+        self.q = np.zeros(system.n)
+        self.qd = np.zeros(system.n)
+        self.n_steps = 0
+        self._loads: CoupledLoads | None = None
+        self._current: StepRecord | None = None
+        self._origin = np.zeros(3)
+
+    # ------------------------------------------------------------------ public
+    @property
+    def aero(self):  # noqa: ANN201 - the model's own type
+        """The aerodynamics model (e.g. for VTK frames or checkpoints)."""
+        return self.coupling.aero
+
+    @property
+    def current(self) -> StepRecord:
+        """The record of the current instant (kept or not)."""
+        if self._current is None:
+            raise RuntimeError("StepLoop.start() must be called first")
+        return self._current
+
+    def add_hook(self, hook: Hook, every: int = 1) -> None:
+        """Call ``hook(loop)`` after the start and after every ``every``-th step."""
+        self._hooks.append((max(1, int(every)), hook))
+
+    def prescribed_state(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The motion's ``(q, qd, qdd)`` at ``t`` [s] in the system's coordinates."""
+        return self.system.from_full(*self.motion.evaluate(t))
+
+    def start(self, t0: float, q0: FloatArray | None = None, qd0: FloatArray | None = None
+              ) -> None:
+        """Start at ``t0`` [s] from ``(q0, qd0)`` (default: the prescribed motion at ``t0``).
+
+        Prescribed coordinates always take the motion's values; the aerodynamics model is
+        started (impulsively, no wake) in that state.
+        """
+        qp, qdp, _ = self.prescribed_state(t0)
+        self.t = float(t0)
+        self.q = qp.copy() if q0 is None else np.asarray(q0, dtype=float).copy()
+        self.qd = qdp.copy() if qd0 is None else np.asarray(qd0, dtype=float).copy()
+        self._impose_prescribed()
+        self._origin = self._thorax_position()
+        self._loads = self.coupling.start(self.t, self.q, self.qd)
+        self._evaluate()
+        self._keep(force=True)
+        self._call_hooks()
+
+    def release(self, partition: Partition) -> None:
+        """Switch to another partition at the current instant (e.g. free the thorax).
+
+        The current record is re-evaluated with the new partition (its ``qdd`` and
+        ``tau_cont`` change; the state and the loads do not) and the integrator restarts
+        (one Heun step, then AB2). The divergence limits are measured from here on.
+        """
+        if partition.n != self.system.n:
+            raise ValueError(f"partition.n = {partition.n} but the system has {self.system.n}")
+        self.partition = partition
+        self._p = np.asarray(partition.prescribed, dtype=np.intp)
+        if isinstance(self._stepper, AdamsBashforth2):
+            self._stepper.reset()
+        self._origin = self._thorax_position()
+        self._evaluate()
+        if self.records and self.records[-1].t == self.t:
+            self.records[-1] = self.current
+
+    def run(self, n_steps: int, progress: Callable[[int], None] | None = None) -> None:
+        """Take ``n_steps`` steps; ``progress(k)`` after each (k = steps done in this call).
+
+        Raises
+        ------
+        papilio.errors.DivergenceError
+            On NaN or a state beyond :attr:`limits`; the records up to the last good
+            instant are kept.
+        """
+        for k in range(int(n_steps)):
+            q, qd = self._stepper.step(self.t, self.q, self.qd, self.dt)
+            self.t = self.t + self.dt
+            self.n_steps += 1
+            self.q, self.qd = np.asarray(q, float), np.asarray(qd, float)
+            self._impose_prescribed()
+            self._check(self.q, self.qd)
+            self._loads = self.coupling.step(self.t, self.q, self.qd)
+            self._evaluate()
+            if not (np.all(np.isfinite(self._current.tau_air))
+                    and np.all(np.isfinite(self._current.qdd))):
+                raise DivergenceError(
+                    f"t = {self.t:.6g} s: aerodynamic loads or accelerations are not finite",
+                    time=self.t,
+                )
+            self._keep()
+            self._call_hooks()
+            if progress is not None:
+                progress(k + 1)
+
+    # ------------------------------------------------------------------ internals
+    def _thorax_position(self) -> FloatArray:
+        return self.system.body_states(self.q, self.qd)["thorax"].position.copy()
+
+    def _impose_prescribed(self) -> None:
+        p = self._p
+        if p.size:
+            qp, qdp, _ = self.prescribed_state(self.t)
+            self.q[p] = qp[p]
+            self.qd[p] = qdp[p]
+
+    def _extra(self, q: FloatArray, qd: FloatArray) -> FloatArray:
+        tau = np.zeros(self.system.n)
+        for f in self.extra_forces:
+            tau += np.asarray(f(q, qd), dtype=float)
+        return tau
+
+    def _solve(self, t: float, q: FloatArray, qd: FloatArray, tau_air: FloatArray):  # noqa: ANN202
+        _, _, qdd_p = self.prescribed_state(t)
+        tau_extra = self._extra(q, qd)
+        sol = self.system.solve(q, qd, self.partition, qdd_p[self._p],
+                                tau_air + tau_extra)
+        return sol, tau_extra
+
+    def _evaluate(self) -> None:
+        loads = self._loads
+        assert loads is not None
+        sol, tau_extra = self._solve(self.t, self.q, self.qd, loads.tau)
+        self._current = StepRecord(
+            t=self.t, q=self.q.copy(), qd=self.qd.copy(), qdd=sol.qdd.copy(),
+            tau_air=loads.tau.copy(), tau_extra=tau_extra, tau_cont=sol.tau_cont.copy(),
+            force=loads.force.copy(), moment=loads.moment.copy(),
+            body_force=loads.body_force.copy(),
+        )
+
+    def _acceleration(self, t: float, q: FloatArray, qd: FloatArray) -> FloatArray:
+        """``qdd(t, q, qd)`` with the aerodynamic force held at its value of the step start."""
+        cur = self._current
+        assert cur is not None and self._loads is not None
+        if t == cur.t and np.array_equal(q, cur.q) and np.array_equal(qd, cur.qd):
+            return cur.qdd
+        sol, _ = self._solve(t, q, qd, self._loads.tau)
+        return sol.qdd
+
+    def _keep(self, force: bool = False) -> None:
+        if force or self.n_steps % self.record_every == 0:
+            self.records.append(self.current)
+
+    def _call_hooks(self) -> None:
+        for every, hook in self._hooks:
+            if self.n_steps % every == 0:
+                hook(self)
+
+    def _check(self, q: FloatArray, qd: FloatArray) -> None:
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            raise DivergenceError(f"t = {self.t:.6g} s: the state is not finite (NaN/inf)",
+                                  time=self.t)
+        x = self._thorax_position()
+        d = float(np.linalg.norm(x - self._origin))
+        if d > self.limits.max_displacement:
+            raise DivergenceError(
+                f"t = {self.t:.6g} s: the thorax moved {d:.3g} m from where the run started, "
+                f"beyond the limit {self.limits.max_displacement:g} m "
+                "(free_flight.max_displacement_m)",
+                time=self.t,
+            )
+        att = np.abs(q[list(self.system.attitude)])
+        if np.any(att > self.limits.max_attitude):
+            raise DivergenceError(
+                f"t = {self.t:.6g} s: thorax attitude {np.degrees(att.max()):.4g} deg beyond the "
+                f"limit {math.degrees(self.limits.max_attitude):.4g} deg "
+                "(free_flight.max_attitude_deg)",
+                time=self.t,
+            )

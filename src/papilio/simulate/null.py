@@ -1,0 +1,66 @@
+"""An aerodynamics model that produces no loads (``aerodynamics.model = "none"``).
+
+Used to check the multibody step loop against conservation laws (momentum, energy) and for
+runs in vacuum. It follows :class:`papilio.aero.AerodynamicModel` like the panel and
+quasi-steady models.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from papilio.aero.interface import AerodynamicModel, FloatArray, SurfaceKinematics, SurfaceLoads
+
+
+class NullAerodynamics(AerodynamicModel):
+    """Zero aerodynamic loads on every surface.
+
+    Parameters
+    ----------
+    n_surfaces
+        Number of lifting surfaces the model answers for.
+    density
+        Air density [kg/m^3] (informative only).
+    freestream
+        (3,) free-stream velocity [m/s] in the model's inertial frame (informative only).
+    """
+
+    def __init__(
+        self,
+        n_surfaces: int = 2,
+        density: float = 0.0,
+        freestream: FloatArray | tuple[float, float, float] = (0.0, 0.0, 0.0),
+    ) -> None:
+        self._n = int(n_surfaces)
+        self.density = float(density)
+        self.freestream = np.asarray(freestream, dtype=float).reshape(3)
+        self.time: float | None = None
+
+    @property
+    def n_surfaces(self) -> int:
+        """Number of lifting surfaces."""
+        return self._n
+
+    def _zero(self, kinematics: list[SurfaceKinematics]) -> list[SurfaceLoads]:
+        if len(kinematics) != self._n:
+            raise ValueError(f"{len(kinematics)} kinematics given for {self._n} surfaces")
+        return [
+            SurfaceLoads(
+                force=np.zeros(3),
+                moment=np.zeros(3),
+                panel_forces=np.zeros((0, 0, 3)),
+                panel_points=np.zeros((0, 0, 3)),
+                pressure_jump=np.zeros((0, 0)),
+            )
+            for _ in kinematics
+        ]
+
+    def start(self, time: float, kinematics: list[SurfaceKinematics]) -> list[SurfaceLoads]:
+        """Zero loads at ``time`` [s]."""
+        self.time = float(time)
+        return self._zero(kinematics)
+
+    def step(self, time: float, kinematics: list[SurfaceKinematics]) -> list[SurfaceLoads]:
+        """Zero loads at ``time`` [s]."""
+        self.time = float(time)
+        return self._zero(kinematics)

@@ -1,0 +1,600 @@
+"""The seeds' figures from a results dataset (PNG, matplotlib's headless Agg backend).
+
+Every function reads only the variables of the results schema (``.notes/results_schema.md``:
+time series over ``time``, SI units and radians; angles are drawn in degrees) and writes one
+PNG of a fixed pixel size (``FIGSIZE`` x ``DPI``, no tight cropping, so the size is known).
+The time axis is ``t / T`` with ``T`` the dataset's ``period_s`` attribute (seconds when it is
+missing).
+
+=========================  =========================================================
+function                   seed figure
+=========================  =========================================================
+plot_joint_angles          seed 000 Fig. 5(a), seed 001 Fig. 2 (beta, theta_a, eta, theta)
+plot_aero_loads            seed 000 Fig. 5(b-d), seed 001 Figs. 7, 14, 16 (L, D, M)
+plot_sensor_loads          seed 001 Fig. 4 (tethered: sensor forces/torque vs L, D, M)
+plot_thorax_coordinates    seed 001 Figs. 3, 15, 17, seed 000 Fig. 13 (x_t, y_t, theta_t)
+plot_joint_torques         seed 001 Fig. 9 (tau_theta_a, tau_wl_beta, tau_wl_eta, tau_wl_theta)
+plot_powers                seed 001 Fig. 10 (P_air, P_1, P_2)
+plot_energy                kinetic and potential energy (checks)
+plot_wings_and_wake        seed 002 Fig. 5 (wake after a wing beat, side and front views)
+plot_velocity_plane        seed 000 Fig. 7 (velocity relative to the main stream on a plane)
+plot_tracers               seed 001 Fig. 6 (passive tracers, top and side views)
+=========================  =========================================================
+
+:func:`plot_all` makes every dataset figure the dataset supports.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless; must precede pyplot
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from numpy.typing import ArrayLike, NDArray  # noqa: E402
+
+from papilio.viz.scene import Snapshot, draw_snapshot  # noqa: E402
+
+FloatArray = NDArray[np.float64]
+
+#: Figure size [inch] and resolution [dot/inch]: every PNG is 960 x 720 pixels.
+FIGSIZE: tuple[float, float] = (8.0, 6.0)
+DPI: int = 120
+
+#: Index of each coordinate in the schema's ``coordinate`` dimension.
+_COORD = {
+    name: i
+    for i, name in enumerate(
+        ("x_t", "y_t", "z_t", "phi_t1", "phi_t2", "phi_t3", "phi_a1", "phi_a2", "phi_a3",
+         "phi_wl1", "phi_wl2", "phi_wl3", "phi_wr1", "phi_wr2", "phi_wr3")
+    )
+}
+_ANGLE_LABELS = {"beta": r"$\beta$", "theta_a": r"$\theta_a$", "eta": r"$\eta$",
+                 "theta": r"$\theta$"}
+
+
+class MissingData(KeyError):
+    """The dataset lacks a variable a figure needs (plot_all skips that figure)."""
+
+
+def _require(ds: Any, *names: str) -> None:
+    missing = [n for n in names if n not in ds.variables]
+    if missing:
+        raise MissingData(f"dataset has no {', '.join(missing)}")
+
+
+def _has(ds: Any, name: str) -> bool:
+    return name in ds.variables
+
+
+def _phase(ds: Any) -> tuple[FloatArray, str]:
+    """Time axis values and label: t / T when the period is known, else t [s]."""
+    t = np.asarray(ds["time"].values, dtype=float)
+    period = ds.attrs.get("period_s")
+    if period is not None and float(period) > 0:
+        return t / float(period), "t / T"
+    return t, "t [s]"
+
+
+def _coordinate(ds: Any, var: str, name: str) -> FloatArray:
+    """One coordinate's series from a (time, coordinate) variable, by label or index."""
+    da = ds[var]
+    if "coordinate" in da.dims:
+        coords = ds["coordinate"].values if "coordinate" in ds.coords else None
+        if coords is not None and name in [str(c) for c in coords]:
+            return np.asarray(da.sel(coordinate=name).values, dtype=float)
+        return np.asarray(da.isel(coordinate=_COORD[name]).values, dtype=float)
+    raise MissingData(f"{var} has no coordinate dimension")
+
+
+def _new_figure(rows: int = 1) -> tuple[Any, Any]:
+    fig, axes = plt.subplots(rows, 1, figsize=FIGSIZE, dpi=DPI, sharex=True, squeeze=False)
+    return fig, axes[:, 0]
+
+
+def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
+    """Save a PNG atomically (temporary file + os.replace) and close the figure."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp.png")
+    try:
+        fig.savefig(tmp, dpi=DPI, format="png")
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def _title(ds: Any, what: str) -> str:
+    case = ds.attrs.get("case")
+    mode = ds.attrs.get("mode")
+    bits = [b for b in (case, mode) if b]
+    return f"{what} ({', '.join(bits)})" if bits else what
+
+
+# ---------------------------------------------------------------------------------- figures
+def plot_joint_angles(ds: Any, path: str | os.PathLike[str]) -> Path:
+    """The four symmetric joint angles (beta, theta_a, eta, theta) [deg] over t / T.
+
+    Parameters
+    ----------
+    ds
+        Results dataset with ``joint_angles`` (time, angle) [rad].
+    path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    _require(ds, "joint_angles")
+    x, xlabel = _phase(ds)
+    fig, (ax,) = _new_figure()
+    angles = ds["joint_angles"]
+    names = [str(a) for a in ds["angle"].values] if "angle" in ds.coords else list(_ANGLE_LABELS)
+    for k, name in enumerate(names):
+        ax.plot(x, np.degrees(angles.isel(angle=k).values), label=_ANGLE_LABELS.get(name, name))
+    ax.axhline(0.0, color="0.7", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("joint angle [deg]")
+    ax.set_title(_title(ds, "Joint angles"))
+    ax.legend(loc="best")
+    return _save(fig, path)
+
+
+def plot_aero_loads(ds: Any, path: str | os.PathLike[str]) -> Path:
+    """Aerodynamic lift and drag [N] (left axis) and pitching moment [N m] (right axis).
+
+    Lift is the aerodynamic force component up (+y, lab), drag downstream (+x), the pitching
+    moment is about the thorax centre of mass about +z (nose up positive), as in the schema.
+
+    Parameters
+    ----------
+    ds
+        Results dataset with ``lift``, ``drag``, ``pitching_moment``.
+    path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    _require(ds, "lift", "drag", "pitching_moment")
+    x, xlabel = _phase(ds)
+    fig, (ax,) = _new_figure()
+    ax.plot(x, ds["lift"].values, color="C0", label="lift L")
+    ax.plot(x, ds["drag"].values, color="C1", label="drag D")
+    ax.axhline(0.0, color="0.7", lw=0.6)
+    weight = ds.attrs.get("weight_N")
+    if weight is not None:
+        ax.axhline(float(weight), color="C0", ls=":", lw=0.8, label="weight mg")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("force [N]")
+    ax2 = ax.twinx()
+    ax2.plot(x, ds["pitching_moment"].values, color="C2", ls="--", label="pitching moment M")
+    ax2.set_ylabel("pitching moment [N m]")
+    lines = ax.get_lines() + ax2.get_lines()
+    ax.legend([ln for ln in lines if not ln.get_label().startswith("_")],
+              [ln.get_label() for ln in lines if not ln.get_label().startswith("_")], loc="best")
+    ax.set_title(_title(ds, "Aerodynamic forces and pitching moment"))
+    return _save(fig, path)
+
+
+def plot_sensor_loads(ds: Any, path: str | os.PathLike[str]) -> Path:
+    """Tethered runs: sensor upward / streamwise force and torque with the aerodynamic L, D, M.
+
+    Seed 001 Fig. 4: (a) upward force and lift, (b) streamwise force and drag,
+    (c) longitudinal torque and aerodynamic pitching moment.
+
+    Parameters
+    ----------
+    ds
+        Results dataset with ``sensor_force`` (time, axis) [N] and ``sensor_torque`` [N m];
+        ``lift``, ``drag``, ``pitching_moment`` are overlaid where present.
+    path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    _require(ds, "sensor_force", "sensor_torque")
+    x, xlabel = _phase(ds)
+    fig, axes = _new_figure(3)
+    force = np.asarray(ds["sensor_force"].values, dtype=float)
+    panels = [
+        (axes[0], force[:, 1], "upward force", "lift", "force [N]"),
+        (axes[1], force[:, 0], "streamwise force", "drag", "force [N]"),
+        (axes[2], np.asarray(ds["sensor_torque"].values, dtype=float), "longitudinal torque",
+         "pitching_moment", "torque [N m]"),
+    ]
+    for ax, series, label, aero, ylabel in panels:
+        ax.plot(x, series, color="k", label=label)
+        if _has(ds, aero):
+            ax.plot(x, ds[aero].values, color="C0", ls="--", label=aero.replace("_", " "))
+        ax.axhline(0.0, color="0.7", lw=0.6)
+        ax.set_ylabel(ylabel)
+        ax.legend(loc="best", fontsize="small")
+    axes[-1].set_xlabel(xlabel)
+    axes[0].set_title(_title(ds, "Sensor loads (tethered)"))
+    return _save(fig, path)
+
+
+def plot_thorax_coordinates(ds: Any, path: str | os.PathLike[str]) -> Path:
+    """Thorax position x_t, y_t [mm] about their means and pitch theta_t [deg] (right axis).
+
+    Parameters
+    ----------
+    ds
+        Results dataset with ``q`` (time, coordinate): x_t, y_t (lab) and phi_t2 = theta_t.
+    path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    _require(ds, "q")
+    x, xlabel = _phase(ds)
+    xt = _coordinate(ds, "q", "x_t")
+    yt = _coordinate(ds, "q", "y_t")
+    pitch = _coordinate(ds, "q", "phi_t2")
+    fig, (ax,) = _new_figure()
+    ax.plot(x, 1e3 * (xt - xt.mean()), color="C0", label=r"$x_t - \bar{x}_t$")
+    ax.plot(x, 1e3 * (yt - yt.mean()), color="C1", label=r"$y_t - \bar{y}_t$")
+    ax.axhline(0.0, color="0.7", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("thorax position [mm]")
+    ax2 = ax.twinx()
+    ax2.plot(x, np.degrees(pitch), color="C3", ls="--", label=r"$\theta_t$")
+    ax2.set_ylabel(r"pitch $\theta_t$ [deg]")
+    lines = ax.get_lines()[:2] + ax2.get_lines()
+    ax.legend(lines, [ln.get_label() for ln in lines], loc="best")
+    ax.set_title(_title(ds, "Thorax coordinates"))
+    return _save(fig, path)
+
+
+def plot_joint_torques(ds: Any, path: str | os.PathLike[str]) -> Path:
+    """Joint torques of the abdomen and the left wing [N m] (seed 001 Fig. 9).
+
+    From the joint part of ``tau_cont``: ``tau_theta_a = -tau_a3``,
+    ``tau_wl_beta = tau_wl1``, ``tau_wl_eta = -tau_wl2``, ``tau_wl_theta = -tau_wl3``.
+
+    Parameters
+    ----------
+    ds
+        Results dataset with ``tau_cont`` (time, coordinate) [N m].
+    path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    _require(ds, "tau_cont")
+    x, xlabel = _phase(ds)
+    series = [
+        (r"$\tau_{\theta_a}$", -_coordinate(ds, "tau_cont", "phi_a3")),
+        (r"$\tau_{wl\beta}$", _coordinate(ds, "tau_cont", "phi_wl1")),
+        (r"$\tau_{wl\eta}$", -_coordinate(ds, "tau_cont", "phi_wl2")),
+        (r"$\tau_{wl\theta}$", -_coordinate(ds, "tau_cont", "phi_wl3")),
+    ]
+    fig, (ax,) = _new_figure()
+    for label, y in series:
+        ax.plot(x, y, label=label)
+    ax.axhline(0.0, color="0.7", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("joint torque [N m]")
+    ax.legend(loc="best")
+    ax.set_title(_title(ds, "Joint torques"))
+    return _save(fig, path)
+
+
+def plot_powers(ds: Any, path: str | os.PathLike[str]) -> Path:
+    """Power by the air, by the extra control forces and by the joints [W] (seed 001 Fig. 10).
+
+    Parameters
+    ----------
+    ds
+        Results dataset with ``power_air``, ``power_1``, ``power_2`` [W]; ``power_joint``
+        (time, angle) is drawn thin where present.
+    path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    _require(ds, "power_air", "power_1", "power_2")
+    x, xlabel = _phase(ds)
+    fig, (ax,) = _new_figure()
+    ax.plot(x, ds["power_air"].values, label=r"$P_{air}$")
+    ax.plot(x, ds["power_1"].values, label=r"$P_1$")
+    ax.plot(x, ds["power_2"].values, label=r"$P_2$")
+    if _has(ds, "power_joint"):
+        names = [str(a) for a in ds["angle"].values] if "angle" in ds.coords else []
+        for k in range(ds["power_joint"].shape[1]):
+            name = names[k] if k < len(names) else str(k)
+            ax.plot(x, ds["power_joint"].isel(angle=k).values, lw=0.7, ls=":",
+                    label=f"P({_ANGLE_LABELS.get(name, name)})")
+    ax.axhline(0.0, color="0.7", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("power [W]")
+    ax.legend(loc="best", fontsize="small", ncol=2)
+    ax.set_title(_title(ds, "Powers"))
+    return _save(fig, path)
+
+
+def plot_energy(ds: Any, path: str | os.PathLike[str]) -> Path:
+    """Kinetic, potential and mechanical energy [J] (their changes from the first instant).
+
+    Parameters
+    ----------
+    ds
+        Results dataset with ``energy_kinetic`` and ``energy_potential`` [J].
+    path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    _require(ds, "energy_kinetic", "energy_potential")
+    x, xlabel = _phase(ds)
+    ek = np.asarray(ds["energy_kinetic"].values, dtype=float)
+    ep = np.asarray(ds["energy_potential"].values, dtype=float)
+    fig, (ax,) = _new_figure()
+    ax.plot(x, ek - ek[0], label=r"$E_k - E_k(0)$")
+    ax.plot(x, ep - ep[0], label=r"$E_p - E_p(0)$")
+    ax.plot(x, ek + ep - ek[0] - ep[0], color="k", lw=0.8, label=r"$E - E(0)$")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("energy change [J]")
+    ax.legend(loc="best")
+    ax.set_title(_title(ds, "Energy"))
+    return _save(fig, path)
+
+
+def plot_wings_and_wake(
+    snapshot: Snapshot,
+    path: str | os.PathLike[str],
+    views: Sequence[str | tuple[float, float]] = ("perspective", "side", "front"),
+    vertical_axis: str = "z",
+) -> Path:
+    """3D views of wings, body and wake at one instant (seed 002 Fig. 5).
+
+    Parameters
+    ----------
+    snapshot
+        The geometry (e.g. :func:`papilio.viz.scene.snapshot_from_model` after a wing beat).
+    path
+        Output PNG.
+    views
+        One to four named views (:data:`papilio.viz.scene.VIEWS`) or (elevation, azimuth)
+        pairs [deg], drawn side by side.
+    vertical_axis
+        The data axis drawn upward: ``"z"`` or ``"y"`` (laboratory frame).
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    n = len(views)
+    if not 1 <= n <= 4:
+        raise ValueError(f"views: 1 to 4 needed, got {n}")
+    fig = plt.figure(figsize=FIGSIZE, dpi=DPI)
+    cols = 2 if n > 1 else 1
+    rows = (n + 1) // 2
+    for k, view in enumerate(views):
+        ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
+        draw_snapshot(ax, snapshot, view=view, vertical_axis=vertical_axis)
+        ax.set_title(view if isinstance(view, str) else f"elev {view[0]}, azim {view[1]}",
+                     fontsize="small")
+    fig.suptitle(f"Wings and wake, t = {snapshot.time:.4g} s")
+    return _save(fig, path)
+
+
+def plot_velocity_plane(
+    field: Any,
+    path: str | os.PathLike[str],
+    relative: bool = True,
+    show_q: bool = True,
+    rotation: ArrayLike | None = None,
+    axes: tuple[int, int] | None = None,
+) -> Path:
+    """Velocity arrows on a plane of a flow field (seed 000 Fig. 7), over a Q-criterion map.
+
+    Parameters
+    ----------
+    field
+        A :class:`papilio.analysis.flowfield.FlowField` on a grid one point thick along one
+        axis (a plane); thicker grids are drawn at their middle slice along the thinnest axis.
+    path
+        Output PNG.
+    relative
+        Draw the velocity relative to the main stream (``velocity - freestream``).
+    show_q
+        Colour the plane by the Q-criterion [1/s^2] (in-plane derivatives on a plane).
+    rotation
+        Optional (3, 3) matrix turning positions and velocities for display (e.g. inertial ->
+        laboratory); the plotted axes are then chosen in the turned frame.
+    axes
+        The two (turned-frame) axes drawn horizontally and vertically; default the two axes
+        along which the grid extends.
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    grid = field.grid
+    shape = np.asarray(grid.shape)
+    normal = int(np.argmin(shape))
+    take = [slice(None)] * 3
+    take[normal] = slice(int(shape[normal]) // 2, int(shape[normal]) // 2 + 1)
+    pts = grid.points()[tuple(take)].reshape(-1, 3)
+    vel = np.asarray(field.velocity, dtype=float)
+    if relative:
+        vel = vel - np.asarray(field.freestream, dtype=float)
+    vel = vel[tuple(take)].reshape(-1, 3)
+    q = field.q_criterion()[tuple(take)].reshape(-1) if show_q else None
+    rot = None if rotation is None else np.asarray(rotation, dtype=float)
+    if rot is not None:
+        pts, vel = pts @ rot.T, vel @ rot.T
+    if axes is None:
+        extent = np.ptp(pts, axis=0)
+        order = np.argsort(extent)[::-1]
+        axes = (int(min(order[:2])), int(max(order[:2])))
+    a, b = axes
+    in_plane = [k for k in range(3) if k != normal]
+    n1, n2 = (int(shape[in_plane[0]]), int(shape[in_plane[1]]))
+    fig, (ax,) = _new_figure()
+    if q is not None and n1 > 1 and n2 > 1:
+        lim = float(np.max(np.abs(q))) or 1.0
+        sc = ax.tripcolor(pts[:, a], pts[:, b], q, cmap="RdBu_r", vmin=-lim, vmax=lim,
+                          shading="gouraud")
+        fig.colorbar(sc, ax=ax, label=r"Q [s$^{-2}$]")
+    ax.quiver(pts[:, a], pts[:, b], vel[:, a], vel[:, b], angles="xy", pivot="tail",
+              width=0.002)
+    names = "xyz"
+    ax.set_xlabel(f"{names[a]} [m]")
+    ax.set_ylabel(f"{names[b]} [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    what = "relative to the main stream" if relative else "air velocity"
+    ax.set_title(f"Velocity {what}, t = {field.time:.4g} s")
+    return _save(fig, path)
+
+
+def plot_tracers(
+    tracers: Any,
+    path: str | os.PathLike[str],
+    views: Sequence[tuple[int, int]] = ((0, 2), (0, 1)),
+    snapshot: Snapshot | None = None,
+    rotation: ArrayLike | None = None,
+) -> Path:
+    """Passive tracers in two projections (seed 001 Fig. 6: top view and side view).
+
+    Parameters
+    ----------
+    tracers
+        A :class:`papilio.analysis.flowfield.TracerLine` (or anything with ``positions``
+        (N, 3) and ``age`` (N,)).
+    path
+        Output PNG.
+    views
+        Pairs of (turned-frame) axes, one panel each; default (x, z) "top" and (x, y) "side"
+        for laboratory coordinates (x downstream, y up).
+    snapshot
+        Optional wings to draw as outlines (same frame as the tracers before ``rotation``).
+    rotation
+        Optional (3, 3) matrix turning every position for display (e.g. inertial ->
+        laboratory).
+
+    Returns
+    -------
+    Path
+        The PNG.
+    """
+    rot = None if rotation is None else np.asarray(rotation, dtype=float)
+    pts = np.asarray(tracers.positions, dtype=float).reshape(-1, 3)
+    age = np.asarray(tracers.age, dtype=float).reshape(-1)
+    if rot is not None:
+        pts = pts @ rot.T
+    fig, axes_ = _new_figure(len(views))
+    names = "xyz"
+    for ax, (a, b) in zip(axes_, views, strict=True):
+        sc = ax.scatter(pts[:, a], pts[:, b], c=age, s=2.0, cmap="viridis")
+        if snapshot is not None:
+            for wing in snapshot.wings:
+                g = np.asarray(wing, dtype=float)
+                g = g @ rot.T if rot is not None else g
+                outline = np.concatenate([g[0], g[1:, -1], g[-1, ::-1], g[::-1, 0]])
+                ax.plot(outline[:, a], outline[:, b], color="k", lw=0.8)
+        ax.set_xlabel(f"{names[a]} [m]")
+        ax.set_ylabel(f"{names[b]} [m]")
+        ax.set_aspect("equal", adjustable="datalim")
+        fig.colorbar(sc, ax=ax, label="age [s]")
+    axes_[0].set_title(f"Passive tracers, t = {float(getattr(tracers, 'time', 0.0)):.4g} s")
+    return _save(fig, path)
+
+
+# ---------------------------------------------------------------------------------- all
+#: (file stem, function, modes it applies to or None for all) in plot_all's order.
+DATASET_FIGURES = (
+    ("joint_angles", plot_joint_angles, None),
+    ("aero_loads", plot_aero_loads, None),
+    ("sensor_loads", plot_sensor_loads, ("tethered",)),
+    ("thorax_coordinates", plot_thorax_coordinates,
+     ("prescribed", "free_flight", "attitude_prescribed")),
+    ("joint_torques", plot_joint_torques, None),
+    ("powers", plot_powers, None),
+    ("energy", plot_energy, None),
+)
+
+
+def plot_all(
+    dataset: Any,
+    out_dir: str | os.PathLike[str],
+    snapshot: Snapshot | None = None,
+    vertical_axis: str = "z",
+) -> list[Path]:
+    """Make every figure the dataset supports; skip those it lacks the variables for.
+
+    Figures for one kind of run are skipped on the others: the sensor loads on runs that are
+    not tethered, the thorax coordinates on tethered runs (the thorax is fixed). A dataset
+    without a ``mode`` attribute gets both.
+
+    Parameters
+    ----------
+    dataset
+        An :class:`xarray.Dataset` following the results schema, or the path of a
+        ``results.nc``.
+    out_dir
+        Folder for the PNGs (created if missing).
+    snapshot
+        Optional geometry for :func:`plot_wings_and_wake` (``wings_and_wake.png``).
+    vertical_axis
+        Up axis of the snapshot's coordinates (``"z"`` or ``"y"``).
+
+    Returns
+    -------
+    list of Path
+        The PNGs written, in :data:`DATASET_FIGURES` order.
+    """
+    import xarray as xr
+
+    if isinstance(dataset, str | os.PathLike):
+        with xr.open_dataset(dataset) as ds:
+            return plot_all(ds.load(), out_dir, snapshot, vertical_axis)
+    ds = dataset
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    mode = ds.attrs.get("mode")
+    written = []
+    for stem, func, modes in DATASET_FIGURES:
+        if modes is not None and mode is not None and mode not in modes:
+            continue
+        try:
+            written.append(func(ds, out / f"{stem}.png"))
+        except MissingData:
+            continue
+    if snapshot is not None:
+        written.append(
+            plot_wings_and_wake(snapshot, out / "wings_and_wake.png", vertical_axis=vertical_axis)
+        )
+    return written

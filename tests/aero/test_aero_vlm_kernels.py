@@ -1,0 +1,87 @@
+"""Biot-Savart kernels against closed forms and against each other."""
+
+import numpy as np
+
+from papilio.aero.vlm.kernels import lattice_velocities, ring_normal_influence, segment_velocities
+from papilio.aero.vlm.segments import net_segment_strengths
+
+
+def _as_segments(nodes: np.ndarray, rings: np.ndarray):
+    """Every unique segment of a (R+1, C+1, 3) lattice as start/end/strength arrays."""
+    span, chord = net_segment_strengths(rings)
+    starts, ends, strengths = [], [], []
+    for i in range(nodes.shape[0]):
+        for j in range(nodes.shape[1] - 1):
+            starts.append(nodes[i, j])
+            ends.append(nodes[i, j + 1])
+            strengths.append(span[i, j])
+    for i in range(nodes.shape[0] - 1):
+        for j in range(nodes.shape[1]):
+            starts.append(nodes[i, j])
+            ends.append(nodes[i + 1, j])
+            strengths.append(chord[i, j])
+    return np.array(starts).T.copy(), np.array(ends).T.copy(), np.array(strengths)
+
+
+def test_long_straight_segment_matches_infinite_line() -> None:
+    # Gamma / (2 pi h) tangential, for a line 1e4 h long on each side: relative error ~ 1e-8
+    h = 0.3
+    out = np.zeros((3, 1))
+    segment_velocities(np.array([[0.0], [h], [0.0]]), np.array([[-3e3], [0.0], [0.0]]),
+                       np.array([[3e3], [0.0], [0.0]]), np.array([2.0]), 0.0, out)
+    np.testing.assert_allclose(out[:, 0], [0.0, 0.0, 2.0 / (2 * np.pi * h)], rtol=1e-7)
+
+
+def test_finite_segment_matches_closed_form_angles() -> None:
+    # v = Gamma / (4 pi h) (cos a1 - cos a2) at distance h from the segment's line
+    a, b, p = np.array([0.0, 0, 0]), np.array([1.0, 0, 0]), np.array([0.2, 0.5, 0.0])
+    h = 0.5
+    cos1 = (p - a) @ (b - a) / np.linalg.norm(p - a)
+    cos2 = (p - b) @ (b - a) / np.linalg.norm(p - b)
+    out = np.zeros((3, 1))
+    segment_velocities(p[:, None], a[:, None], b[:, None], np.array([1.0]), 0.0, out)
+    np.testing.assert_allclose(out[2, 0], (cos1 - cos2) / (4 * np.pi * h), rtol=1e-13)
+
+
+def test_core_bounds_velocity_and_vanishes_on_the_line() -> None:
+    out = np.zeros((3, 2))
+    pts = np.array([[0.5, 0.5], [1e-9, 0.0], [0.0, 0.0]])  # near the line, on the line
+    segment_velocities(pts, np.zeros((3, 1)), np.array([[1.0], [0.0], [0.0]]), np.ones(1),
+                       0.01**2, out)
+    assert np.all(np.isfinite(out))
+    assert np.abs(out).max() < 1.0 / (4 * np.pi * 0.01)  # bounded by Gamma / (4 pi rc)
+    np.testing.assert_allclose(out[:, 1], 0.0, atol=1e-12)
+
+
+def test_lattice_kernel_equals_segment_by_segment_sum() -> None:
+    rng = np.random.default_rng(3)
+    nodes = rng.random((7, 5, 3))
+    rings = rng.standard_normal((6, 4))
+    targets = rng.random((3, 70))  # not a multiple of the kernel's chunk
+    starts, ends, strengths = _as_segments(nodes, rings)
+    reference = np.zeros_like(targets)
+    segment_velocities(targets, starts, ends, strengths, 1e-4, reference)
+    span, chord = net_segment_strengths(rings)
+    out = np.zeros_like(targets)
+    lattice_velocities(targets, np.ascontiguousarray(np.moveaxis(nodes, -1, 0)), span, chord,
+                       np.full(7, 1e-4), out)
+    np.testing.assert_allclose(out, reference, rtol=1e-11, atol=1e-12 * np.abs(reference).max())
+
+
+def test_ring_influence_equals_sum_of_its_four_segments() -> None:
+    rng = np.random.default_rng(4)
+    nodes = rng.random((3, 4, 3))
+    points = rng.random((20, 3))
+    normals = rng.standard_normal((20, 3))
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    out = np.empty((20, 6))
+    ring_normal_influence(points, normals, nodes, np.full(3, 1e-6), out)
+    for i in range(2):
+        for j in range(3):
+            rings = np.zeros((2, 3))
+            rings[i, j] = 1.0
+            starts, ends, strengths = _as_segments(nodes, rings)
+            v = np.zeros((3, 20))
+            segment_velocities(points.T.copy(), starts, ends, strengths, 1e-6, v)
+            np.testing.assert_allclose(out[:, i * 3 + j], np.einsum("ij,ji->i", normals, v),
+                                       rtol=1e-11, atol=1e-13)

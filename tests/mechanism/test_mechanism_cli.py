@@ -1,0 +1,104 @@
+"""``papilio mechanism`` and ``papilio flyer`` through papilio.cli.main."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from papilio.cli import main
+from papilio.mechanism.linkage import CrankRocker
+
+
+def _json(capsys: pytest.CaptureFixture[str], argv: list[str]) -> dict:
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_mechanism_json_keys_and_values(capsys: pytest.CaptureFixture[str]) -> None:
+    """--json carries the documented keys; values agree with the library (1e-9)."""
+    out = _json(capsys, ["mechanism", "--lengths", "6,16.5,2.2,8.7,15", "--json"])
+    for key in ("phi_min_deg", "phi_max_deg", "swing_deg", "ratio",
+                "peak_angular_acceleration_rad_s2", "mass_g"):
+        assert key in out
+    lo, hi = CrankRocker.from_mm([6, 16.5, 2.2, 8.7, 15]).limit_angles()
+    assert out["phi_min_deg"] == pytest.approx(np.degrees(lo), abs=1e-9)
+    assert out["swing_deg"] == pytest.approx(np.degrees(hi - lo), abs=1e-9)
+
+
+def test_mechanism_text_output(capsys: pytest.CaptureFixture[str]) -> None:
+    """Plain output names swing and mass."""
+    assert main(["mechanism", "--lengths", "5,18,2,10,16"]) == 0
+    text = capsys.readouterr().out
+    assert "swing" in text and "rod mass" in text
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["mechanism", "--lengths", "5,18,2,10,30"],
+        ["mechanism", "--lengths", "5,18,2,10"],
+        ["mechanism", "--lengths", "5,18,x,10,16"],
+        ["mechanism", "--crank-hz", "-1"],
+        ["mechanism", "optimize", "--generations", "0"],
+        ["mechanism", "optimize", "--mutation", "1.5"],
+    ],
+)
+def test_mechanism_bad_input_exit_2(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    """Bad values give exit code 2 and a one-line message naming the field."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("papilio: error:")
+    assert any(k in err for k in ("--lengths", "cannot turn", "--crank-hz", "--generations",
+                                  "--mutation"))
+
+
+def test_mechanism_optimize_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """optimize --json: pareto entries with 5 lengths and 4 objectives, a chosen design that
+    is one of them; --out writes the CSV and PNG."""
+    out = _json(capsys, ["mechanism", "optimize", "--generations", "4", "--population", "12",
+                         "--seed", "2", "--out", str(tmp_path), "--json"])
+    assert out["pareto"]
+    for entry in out["pareto"]:
+        assert len(entry["lengths_mm"]) == 5 and len(entry["objectives"]) == 4
+    chosen = out["chosen"]
+    assert {"lengths_mm", "swing_deg", "ratio"} <= chosen.keys()
+    assert chosen["lengths_mm"] in [e["lengths_mm"] for e in out["pareto"]]
+    assert (tmp_path / "mechanism_pareto.csv").is_file()
+    assert (tmp_path / "mechanism_pareto.png").is_file()
+
+
+def test_mechanism_sensitivity_json(capsys: pytest.CaptureFixture[str]) -> None:
+    """sensitivity --json: 5 rods x 6 samples."""
+    out = _json(capsys, ["mechanism", "sensitivity", "--json"])
+    assert len(out["rows"]) == 30
+    assert {"rod", "swing_deg", "peak_angular_acceleration_rad_s2"} <= out["rows"][0].keys()
+
+
+def test_flyer_json(capsys: pytest.CaptureFixture[str]) -> None:
+    """flyer --json: mean lift and thrust and the weight 20.6 g * 9.81 (1e-12)."""
+    out = _json(capsys, ["flyer", "--json"])
+    assert {"mean_lift_N", "mean_thrust_N", "weight_N", "aero"} <= out.keys()
+    assert out["weight_N"] == pytest.approx(20.6e-3 * 9.81, rel=1e-12)
+    assert out["aero"] == "quasi-steady"
+
+
+def test_flyer_case_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """The shipped case runs; unknown or bad keys give exit 2 naming the key path."""
+    case = Path(__file__).resolve().parents[2] / "cases" / "flyer_li2025.toml"
+    if case.is_file():
+        assert main(["flyer", str(case), "--json"]) == 0
+        capsys.readouterr()
+    bad = tmp_path / "bad.toml"
+    for text, key in (
+        ("[wing]\nspan = 1.0\n", "wing.span"),
+        ("[wing]\nn_span = 'ten'\n", "wing.n_span"),
+        ("[flight]\nspeed_m_s = -1.0\n", "flight.speed_m_s"),
+        ("[mechanism]\nlengths_mm = [5, 18, 2, 10, 30]\n", "mechanism.lengths_mm"),
+        ("[nope]\nx = 1\n", "nope"),
+    ):
+        bad.write_text(text)
+        assert main(["flyer", str(bad)]) == 2
+        assert key in capsys.readouterr().err
