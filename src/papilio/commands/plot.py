@@ -12,6 +12,7 @@ is drawn as a 3D view of wings and wake (``wings_and_wake.png``). Prints one lin
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -71,7 +72,8 @@ def load_results(directory: str | Path) -> Any:
         with xr.open_dataset(results) as ds:
             data = ds.load()
     except Exception as err:  # noqa: BLE001  (any reader failure is a bad file)
-        raise ConfigError(f"{results}: not a readable netCDF results file ({err})") from err
+        first = (str(err).splitlines() or [type(err).__name__])[0]
+        raise ConfigError(f"{results}: not a readable netCDF results file ({first})") from err
     if "time" not in data.dims:
         raise ConfigError(f"{results}: not a papilio results dataset (no 'time' dimension)")
     return data
@@ -86,7 +88,8 @@ def run_plot(args: argparse.Namespace) -> int:
     try:
         snapshot = _last_snapshot(Path(args.dir) / "vtk")
     except Exception as err:  # noqa: BLE001  (a damaged VTK folder must not stop the plots)
-        print(f"papilio: warning: VTK files not drawn ({err})")
+        first = (str(err).splitlines() or [type(err).__name__])[0]
+        print(f"papilio: warning: VTK files not drawn ({first})", file=sys.stderr)
         snapshot = None
     paths = plot_all(data, out, snapshot=snapshot, vertical_axis=args.vertical_axis)
     if not paths:

@@ -38,6 +38,7 @@ message naming the key path, the value and what is allowed. Layout (``cases/*.to
     tip_chord_fraction = 0.02               # see papilio.simulate.aero_setup
     added_mass = false                      # quasi_steady only
     rotational = false                      # quasi_steady only
+    added_mass_stabilization = true         # vlm: see papilio.simulate.added_mass
     [time]
     flaps = 3                               # simulated flaps (free flight: after release)
     steps_per_flap = 100                    # or dt_s; dt must be <= T / 10
@@ -128,6 +129,9 @@ class AeroConfig:
         Chord given to the collapsed wing tip (fraction of the largest chord).
     added_mass, rotational
         Quasi-steady options.
+    added_mass_stabilization
+        Stabilize the free coordinates against the vortex lattice's added mass
+        (:mod:`papilio.simulate.added_mass`); used with ``model = "vlm"`` only.
     """
 
     model: str = "vlm"
@@ -138,6 +142,7 @@ class AeroConfig:
     tip_chord_fraction: float = 0.02
     added_mass: bool = False
     rotational: bool = False
+    added_mass_stabilization: bool = True
 
 
 @dataclass(frozen=True)
@@ -451,7 +456,8 @@ def _flow(table: Mapping[str, Any]) -> FlowConfig:
 def _aero(table: Mapping[str, Any]) -> AeroConfig:
     p = "aerodynamics"
     v.check_keys(table, p, [], ["model", "wake", "n_chord", "n_span", "max_wake_age_periods",
-                                "tip_chord_fraction", "added_mass", "rotational"])
+                                "tip_chord_fraction", "added_mass", "rotational",
+                                "added_mass_stabilization"])
     d = AeroConfig()
     model = _choice(table, p, "model", d.model, AERO_MODELS)
     wake = _choice(table, p, "wake", d.wake, WAKE_MODELS)
@@ -470,6 +476,8 @@ def _aero(table: Mapping[str, Any]) -> AeroConfig:
         max_wake_age_periods=age,
         tip_chord_fraction=_float(table, p, "tip_chord_fraction", d.tip_chord_fraction,
                                   nonnegative=True, upper=0.2),
+        added_mass_stabilization=(v.get_bool(table, p, "added_mass_stabilization")
+                                  if "added_mass_stabilization" in table else True),
         **flags,
     )
 

@@ -96,10 +96,28 @@ def _array_values(values: NDArray[Any], encoding: str) -> str:
     return base64.b64encode(header + raw).decode("ascii")
 
 
-def _data_array(
+def data_array_xml(
     values: NDArray[Any], name: str | None, encoding: str, components: int | None = None
 ) -> str:
-    """One <DataArray> element; components default to the size of a trailing axis of 3."""
+    """One ``<DataArray>`` element.
+
+    Parameters
+    ----------
+    values
+        The values (any shape; written flattened in C order). Booleans are written as UInt8,
+        other integer kinds as Int64, floats as Float64 unless already Float32.
+    name
+        The ``Name`` attribute, or None for none.
+    encoding
+        ``"ascii"`` or ``"binary"`` (base64 of a UInt64 byte count + little-endian values).
+    components
+        ``NumberOfComponents`` (default 1).
+
+    Returns
+    -------
+    str
+        The element's text.
+    """
     values = np.asarray(values)
     if values.dtype.kind == "b":
         values = values.astype(np.uint8)
@@ -125,7 +143,7 @@ def _attribute_block(tag: str, data: Mapping[str, ArrayLike], count: int, encodi
         if a.shape[0] != count:
             raise ValueError(f"{tag} array {name!r}: {a.shape[0]} values for {count} entries")
         components = 1 if a.ndim == 1 else int(np.prod(a.shape[1:]))
-        parts.append(_data_array(a.reshape(count, -1), name, encoding, components))
+        parts.append(data_array_xml(a.reshape(count, -1), name, encoding, components))
     parts.append(f"</{tag}>")
     return "".join(parts)
 
@@ -194,21 +212,21 @@ def polydata_xml(
         "\n",
         _attribute_block("CellData", cell_data or {}, n_cells, encoding),
         "\n<Points>",
-        _data_array(pts, "Points", encoding, 3),
+        data_array_xml(pts, "Points", encoding, 3),
         "</Points>\n",
     ]
     if n_verts:
         out += [
             "<Verts>",
-            _data_array(np.arange(n_points, dtype=np.int64), "connectivity", encoding),
-            _data_array(np.arange(1, n_points + 1, dtype=np.int64), "offsets", encoding),
+            data_array_xml(np.arange(n_points, dtype=np.int64), "connectivity", encoding),
+            data_array_xml(np.arange(1, n_points + 1, dtype=np.int64), "offsets", encoding),
             "</Verts>\n",
         ]
     k = conn.shape[1]
     out += [
         "<Polys>",
-        _data_array(conn.ravel(), "connectivity", encoding),
-        _data_array(k * np.arange(1, n_polys + 1, dtype=np.int64), "offsets", encoding),
+        data_array_xml(conn.ravel(), "connectivity", encoding),
+        data_array_xml(k * np.arange(1, n_polys + 1, dtype=np.int64), "offsets", encoding),
         "</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n",
     ]
     return "".join(out)

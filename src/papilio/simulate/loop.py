@@ -48,8 +48,15 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from papilio.dynamics import AdamsBashforth2, Heun, Partition
+from papilio.dynamics import (
+    AdamsBashforth2,
+    Heun,
+    Partition,
+    PartitionedSolution,
+    solve_partitioned,
+)
 from papilio.errors import DivergenceError
+from papilio.simulate.added_mass import AddedMassEstimate
 from papilio.simulate.coupling import AeroCoupling, CoupledLoads
 from papilio.simulate.motion import PrescribedMotion
 from papilio.simulate.system import MultibodySystem
@@ -137,6 +144,9 @@ class StepLoop:
         Divergence limits.
     record_every
         Keep one record every this many steps (1: all).
+    added_mass
+        Added-mass estimate for the stabilization of the free coordinates
+        (:mod:`papilio.simulate.added_mass`); None: plain explicit coupling.
     """
 
     def __init__(
@@ -150,6 +160,7 @@ class StepLoop:
         integrator: str = "ab2",
         limits: DivergenceLimits | None = None,
         record_every: int = 1,
+        added_mass: AddedMassEstimate | None = None,
     ) -> None:
         if partition.n != system.n:
             raise ValueError(f"partition.n = {partition.n} but the system has {system.n}")
@@ -167,6 +178,9 @@ class StepLoop:
         self.limits = limits or DivergenceLimits()
         self.record_every = int(record_every)
         self.integrator_name = integrator
+        self.added_mass = added_mass
+        self._ma: FloatArray | None = None  # M_a at the step start
+        self._qdd_ref: FloatArray | None = None  # qdd* of the stabilization
         self._stepper = (AdamsBashforth2 if integrator == "ab2" else Heun)(self._acceleration)
         self.records: list[StepRecord] = []
         self._hooks: list[tuple[int, Hook]] = []
@@ -231,6 +245,8 @@ class StepLoop:
         if isinstance(self._stepper, AdamsBashforth2):
             self._stepper.reset()
         self._origin = self._thorax_position()
+        if self._current is not None:
+            self._qdd_ref = self._current.qdd  # the prescribed accelerations at the release
         self._evaluate()
         if self.records and self.records[-1].t == self.t:
             self.records[-1] = self.current
@@ -284,13 +300,31 @@ class StepLoop:
     def _solve(self, t: float, q: FloatArray, qd: FloatArray, tau_air: FloatArray):  # noqa: ANN202
         _, _, qdd_p = self.prescribed_state(t)
         tau_extra = self._extra(q, qd)
-        sol = self.system.solve(q, qd, self.partition, qdd_p[self._p],
-                                tau_air + tau_extra)
+        tau = tau_air + tau_extra
+        if self._ma is None or self._qdd_ref is None or not self.partition.free:
+            sol = self.system.solve(q, qd, self.partition, qdd_p[self._p], tau)
+            return sol, tau_extra
+        # added-mass stabilization on the free rows only (module papilio.simulate.added_mass)
+        m, h = self.system.mass_matrix_and_bias(q, qd)
+        f = np.asarray(self.partition.free, dtype=np.intp)
+        ma = np.zeros_like(m)
+        ma[np.ix_(f, f)] = self._ma[np.ix_(f, f)]
+        shift = np.zeros(self.system.n)
+        shift[f] = self._ma[f][:, f] @ self._qdd_ref[f]
+        sol = solve_partitioned(m + ma, h - shift, self.partition, qdd_p[self._p], tau)
+        if self._p.size:  # control forces with the true mass matrix
+            tc = np.zeros(self.system.n)
+            tc[self._p] = m[self._p] @ sol.qdd + h[self._p] - tau[self._p]
+            sol = PartitionedSolution(qdd=sol.qdd, tau_cont=tc)
         return sol, tau_extra
 
     def _evaluate(self) -> None:
         loads = self._loads
         assert loads is not None
+        if self.added_mass is not None and self.partition.free:
+            self._ma = self.added_mass.matrix(self.q)
+            if self._current is not None and self._current.t < self.t:
+                self._qdd_ref = self._current.qdd
         sol, tau_extra = self._solve(self.t, self.q, self.qd, loads.tau)
         self._current = StepRecord(
             t=self.t, q=self.q.copy(), qd=self.qd.copy(), qdd=sol.qdd.copy(),

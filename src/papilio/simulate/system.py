@@ -63,6 +63,14 @@ class FullSystem:
         """Partitioned solve ``M qdd + h = tau + tau_cont`` (see :func:`solve_partitioned`)."""
         return self.model.solve(q, qd, partition, qdd_p, tau)
 
+    def mass_matrix_and_bias(self, q: FloatArray, qd: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``M(q)`` (15, 15) and ``h(q, qd)`` (15,)."""
+        return self.model.mass_matrix_and_bias(q, qd)
+
+    def point_jacobian(self, q: FloatArray, body: str, point: FloatArray) -> FloatArray:
+        """(6, 15) Jacobian of a body point's velocity and the body's angular velocity (lab)."""
+        return self.model.point_jacobian(q, body, point, frame="lab")
+
     def body_states(
         self, q: FloatArray, qd: FloatArray, frame: WorldFrame = "lab"
     ) -> dict[str, BodyState]:
@@ -128,6 +136,15 @@ class LongitudinalSystem:
     ) -> PartitionedSolution:
         """Partitioned solve of the 7 longitudinal equations."""
         return self.model.solve(q, qd, partition, qdd_p, tau)
+
+    def mass_matrix_and_bias(self, q: FloatArray, qd: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``M(q)`` (7, 7) and ``h(q, qd)`` (7,)."""
+        return self.model.mass_matrix_and_bias(q, qd)
+
+    def point_jacobian(self, q: FloatArray, body: str, point: FloatArray) -> FloatArray:
+        """(6, 7) Jacobian ``J_15 T`` of a body point's velocity and angular velocity (lab)."""
+        q15, _ = self.model.to_full(q, np.zeros(7))
+        return self.model.full.point_jacobian(q15, body, point, frame="lab") @ RESTRICTION_MATRIX
 
     def body_states(
         self, q: FloatArray, qd: FloatArray, frame: WorldFrame = "lab"

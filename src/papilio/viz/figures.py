@@ -93,8 +93,8 @@ def _coordinate(ds: Any, var: str, name: str) -> FloatArray:
     raise MissingData(f"{var} has no coordinate dimension")
 
 
-def _new_figure(rows: int = 1) -> tuple[Any, Any]:
-    fig, axes = plt.subplots(rows, 1, figsize=FIGSIZE, dpi=DPI, sharex=True, squeeze=False)
+def _new_figure(rows: int = 1, sharex: bool = True) -> tuple[Any, Any]:
+    fig, axes = plt.subplots(rows, 1, figsize=FIGSIZE, dpi=DPI, sharex=sharex, squeeze=False)
     return fig, axes[:, 0]
 
 
@@ -515,7 +515,7 @@ def plot_tracers(
     age = np.asarray(tracers.age, dtype=float).reshape(-1)
     if rot is not None:
         pts = pts @ rot.T
-    fig, axes_ = _new_figure(len(views))
+    fig, axes_ = _new_figure(len(views), sharex=False)
     names = "xyz"
     for ax, (a, b) in zip(axes_, views, strict=True):
         sc = ax.scatter(pts[:, a], pts[:, b], c=age, s=2.0, cmap="viridis")
@@ -527,7 +527,7 @@ def plot_tracers(
                 ax.plot(outline[:, a], outline[:, b], color="k", lw=0.8)
         ax.set_xlabel(f"{names[a]} [m]")
         ax.set_ylabel(f"{names[b]} [m]")
-        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_aspect("equal", adjustable="box")
         fig.colorbar(sc, ax=ax, label="age [s]")
     axes_[0].set_title(f"Passive tracers, t = {float(getattr(tracers, 'time', 0.0)):.4g} s")
     return _save(fig, path)

@@ -25,14 +25,14 @@ from papilio.io.vtk import BodyShape, Pose, spheroid_grid
 
 FloatArray = NDArray[np.float64]
 
-#: Named camera directions (elevation, azimuth) [deg] for ``vertical_axis="y"`` (lab frame,
-#: x downstream, y up) and ``"z"`` (z up). "side" looks along the horizontal axis normal to
-#: the stream, "front" looks downstream (from upstream), "top" looks down.
-VIEWS: dict[str, dict[str, tuple[float, float]]] = {
-    "y": {"perspective": (25.0, -60.0), "side": (0.0, -90.0), "front": (0.0, 180.0),
-          "top": (90.0, -90.0)},
-    "z": {"perspective": (25.0, -60.0), "side": (0.0, -90.0), "front": (0.0, 180.0),
-          "top": (90.0, -90.0)},
+#: Named camera directions (elevation, azimuth) [deg], the same for either ``vertical_axis``
+#: (the drawing maps the up axis to the screen's vertical): "side" looks along the horizontal
+#: axis normal to the stream (x), "front" looks downstream from upstream, "top" looks down.
+VIEWS: dict[str, tuple[float, float]] = {
+    "perspective": (25.0, -60.0),
+    "side": (0.0, -90.0),
+    "front": (0.0, 180.0),
+    "top": (90.0, -90.0),
 }
 
 
@@ -54,6 +54,8 @@ class Snapshot:
         Ring strengths ``(nc, ns)`` [m^2/s] per wing (optional, for colouring).
     wake_circulation
         Ring strengths ``(nr, ns)`` [m^2/s] per wake (optional, for colouring).
+    tracers
+        (N, 3) passive tracer positions [m] (optional, drawn as dots).
     """
 
     time: float
@@ -62,10 +64,13 @@ class Snapshot:
     bodies: tuple[FloatArray, ...] = ()
     wing_circulation: tuple[FloatArray, ...] = ()
     wake_circulation: tuple[FloatArray, ...] = ()
+    tracers: FloatArray | None = None
 
     def bounds(self) -> tuple[FloatArray, FloatArray]:
         """Lower and upper corners (3,) [m] of everything in the snapshot."""
         pts = [np.asarray(g).reshape(-1, 3) for g in (*self.wings, *self.wakes, *self.bodies)]
+        if self.tracers is not None and len(self.tracers):
+            pts.append(np.asarray(self.tracers).reshape(-1, 3))
         allpts = np.concatenate(pts) if pts else np.zeros((1, 3))
         return allpts.min(axis=0), allpts.max(axis=0)
 
@@ -81,6 +86,7 @@ def snapshot_from_model(
     body_poses: Mapping[str, Pose] | None = None,
     body_shapes: Sequence[BodyShape] = (),
     rotation: ArrayLike | None = None,
+    tracers: ArrayLike | None = None,
 ) -> Snapshot:
     """Copy the current geometry of a vortex-lattice model into a :class:`Snapshot`.
 
@@ -97,6 +103,9 @@ def snapshot_from_model(
         e.g. :func:`papilio.io.vtk.butterfly_body_shapes`.
     rotation
         Optional (3, 3) matrix applied to every point (e.g. inertial -> laboratory frame).
+    tracers
+        Optional (N, 3) tracer positions [m] in the model's frame (e.g.
+        ``TracerLine.positions``).
 
     Returns
     -------
@@ -120,7 +129,8 @@ def snapshot_from_model(
             for s in body_shapes
             if s.name in body_poses
         )
-    return Snapshot(t, wings, wakes, bodies, circ, wake_circ)
+    pts = None if tracers is None else _rotated(np.asarray(tracers).reshape(-1, 3), rot)
+    return Snapshot(t, wings, wakes, bodies, circ, wake_circ, pts)
 
 
 @dataclass
@@ -146,7 +156,11 @@ class SnapshotRecorder:
     _calls: int = 0
 
     def record(
-        self, model: Any, time: float | None = None, body_poses: Mapping[str, Pose] | None = None
+        self,
+        model: Any,
+        time: float | None = None,
+        body_poses: Mapping[str, Pose] | None = None,
+        tracers: ArrayLike | None = None,
     ) -> Snapshot | None:
         """Record the model's current geometry if this call is due.
 
@@ -158,6 +172,8 @@ class SnapshotRecorder:
             Time [s] to stamp (default: the model's).
         body_poses
             Body poses for the spheroids (aerodynamics model's frame).
+        tracers
+            Optional (N, 3) tracer positions [m] (model frame).
 
         Returns
         -------
@@ -168,7 +184,9 @@ class SnapshotRecorder:
         self._calls += 1
         if not due:
             return None
-        snap = snapshot_from_model(model, time, body_poses, self.body_shapes, self.rotation)
+        snap = snapshot_from_model(
+            model, time, body_poses, self.body_shapes, self.rotation, tracers
+        )
         self.snapshots.append(snap)
         return snap
 
@@ -206,7 +224,7 @@ def draw_snapshot(
     show_wake: bool = True,
     wake_color_limit: float | None = None,
 ) -> None:
-    """Draw wings (grey panels), body (tan) and wakes (coloured by ring circulation).
+    """Draw wings (grey), body (tan), wakes (coloured by ring circulation) and tracers (dots).
 
     Parameters
     ----------
@@ -215,7 +233,8 @@ def draw_snapshot(
     snapshot
         What to draw.
     view
-        A name in :data:`VIEWS` or an (elevation, azimuth) pair [deg].
+        A name in :data:`VIEWS` or an (elevation, azimuth) pair [deg]; named views other
+        than "perspective" use an orthographic projection.
     vertical_axis
         The data axis drawn upward: ``"z"`` (z up) or ``"y"`` (laboratory frame, y up).
     bounds
@@ -259,6 +278,9 @@ def draw_snapshot(
             _to_display(_quads(body), vertical_axis), facecolors=(0.75, 0.6, 0.4, 1.0),
             edgecolors="none",
         ))
+    if snapshot.tracers is not None and len(snapshot.tracers):
+        d = _to_display(np.asarray(snapshot.tracers).reshape(-1, 3), vertical_axis)
+        ax.scatter(d[:, 0], d[:, 1], d[:, 2], s=1.0, color="k", alpha=0.6, depthshade=False)
     lo, hi = snapshot.bounds() if bounds is None else bounds
     lo_d, hi_d = _to_display(np.stack([lo, hi]), vertical_axis)
     lo_d, hi_d = np.minimum(lo_d, hi_d), np.maximum(lo_d, hi_d)
@@ -272,8 +294,10 @@ def draw_snapshot(
     ax.set_xlabel(names[0])
     ax.set_ylabel(names[1])
     ax.set_zlabel(names[2])
-    elev, azim = VIEWS[vertical_axis][view] if isinstance(view, str) else view
+    elev, azim = VIEWS[view] if isinstance(view, str) else view
     ax.view_init(elev=elev, azim=azim)
+    if isinstance(view, str) and view != "perspective":
+        ax.set_proj_type("ortho")  # side / front / top: true projections (seed 002 Fig. 5)
 
 
 # ---------------------------------------------------------------------------------- from files

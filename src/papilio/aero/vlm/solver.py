@@ -66,6 +66,10 @@ FloatArray = NDArray[np.float64]
 # solve runs on one BLAS thread.
 _BLAS = ThreadpoolController()
 
+#: Default growth [m^2/s] of the wake cores' squared radius: 4 alpha delta nu with the
+#: Lamb-Oseen alpha = 1.25643, air's nu = 1.5e-5 m^2/s and an eddy-viscosity factor delta = 10.
+DEFAULT_CORE_GROWTH = 4.0 * 1.25643 * 10.0 * 1.5e-5
+
 
 @dataclass
 class _Placed:
@@ -136,6 +140,14 @@ class VortexLatticeModel(AerodynamicModel):
     shed_fraction
         Where the newest shed row is placed, as a fraction of the way from the trailing edge to
         where the flow carried the previous trailing-edge nodes (0 < f <= 1); default 0.25.
+    core_growth
+        Growth rate [m^2/s] of the wake cores' squared radius with age:
+        ``rc(age)^2 = wake_core_radius^2 + core_growth * age`` (Lamb-Oseen diffusion,
+        ``4 alpha delta nu`` with alpha = 1.25643). Default: air (nu = 1.5e-5 m^2/s) with a
+        Squire eddy-viscosity factor delta = 10, i.e. 7.5e-4 m^2/s. Without it a flapping wing
+        in near-hover that cuts through its own wake piles shed vorticity into ever tighter
+        vortices until the free wake diverges (seen on seed 004's flyer after three strokes);
+        new wake rows keep the small core, so the Kutta-region accuracy is unchanged.
     """
 
     def __init__(
@@ -149,6 +161,7 @@ class VortexLatticeModel(AerodynamicModel):
         wake_core_radius: float | None = None,
         far_wake_length: float | None = None,
         shed_fraction: float = 0.25,
+        core_growth: float | None = None,
     ) -> None:
         if not surfaces:
             raise ConfigError("surfaces: at least one lifting surface is needed")
@@ -161,6 +174,11 @@ class VortexLatticeModel(AerodynamicModel):
         if not 0.0 < shed_fraction <= 1.0:
             raise ConfigError(f"shed_fraction = {shed_fraction!r}: must be in (0, 1]")
         self.shed_fraction = float(shed_fraction)
+        self.core_growth = (
+            DEFAULT_CORE_GROWTH if core_growth is None else float(core_growth)
+        )
+        if not self.core_growth >= 0:
+            raise ConfigError(f"core_growth = {core_growth!r}: must be >= 0 m^2/s")
         self.surfaces = list(surfaces)
         self.density = float(density)
         self.freestream = np.asarray(freestream, dtype=float).reshape(3)
@@ -372,10 +390,6 @@ class VortexLatticeModel(AerodynamicModel):
         matrix = np.empty((n_total, n_total))
         rhs = np.empty(n_total)
         core_sq = self.bound_core_radius**2
-        wake_core_sq = self.wake_core_radius**2
-        # the newest wake ring's leading segment lies on the bound trailing-edge segment: it
-        # takes the bound core so that the two cancel exactly when their strengths are equal
-        newest_cores = np.array([core_sq, wake_core_sq])
         for r, placed_r in enumerate(self._placed):
             rows = slice(self._offsets[r], self._offsets[r + 1])
             for s, placed_s in enumerate(self._placed):
@@ -401,6 +415,10 @@ class VortexLatticeModel(AerodynamicModel):
             if wake.n_rows == 0:
                 continue
             newest = np.empty((n_total, surface.n_span))
+            wake_cores = self._wake_row_cores(wake)
+            # the newest wake ring's leading segment lies on the bound trailing-edge segment:
+            # it takes the bound core so that the two cancel exactly (equal strengths)
+            newest_cores = np.array([core_sq, wake_cores[1]])
             ring_normal_influence(
                 all_colloc, all_normals, np.ascontiguousarray(wake.nodes[:2]), newest_cores,
                 newest,
@@ -415,7 +433,7 @@ class VortexLatticeModel(AerodynamicModel):
                 lattice_velocities(
                     colloc_soa,
                     np.ascontiguousarray(np.moveaxis(wake.nodes[1:], -1, 0)),
-                    span, chord, np.full(wake.n_rows, wake_core_sq), old_wake_velocity,
+                    span, chord, wake_cores[1:], old_wake_velocity,
                 )
         rhs -= np.einsum("ji,ij->i", old_wake_velocity, all_normals)
         with _BLAS.limit(limits=1, user_api="blas"):
@@ -438,9 +456,14 @@ class VortexLatticeModel(AerodynamicModel):
         strengths = np.concatenate([circulation, wake.strengths], axis=0)
         span, chord = net_segment_strengths(strengths)
         n_bound_rows = circulation.shape[0] + 1
-        cores = np.full(nodes.shape[0], self.wake_core_radius**2)
+        cores = np.empty(nodes.shape[0])
         cores[:n_bound_rows] = self.bound_core_radius**2
+        cores[n_bound_rows:] = self._wake_row_cores(wake)[1:]
         return np.ascontiguousarray(np.moveaxis(nodes, -1, 0)), span, chord, cores
+
+    def _wake_row_cores(self, wake: Wake) -> FloatArray:
+        """Squared core radius [m^2] of each wake node row, growing with the row's age."""
+        return self.wake_core_radius**2 + self.core_growth * wake.ages
 
     def _add_lattice_velocity(
         self, targets: FloatArray, s: int, circulation: FloatArray, out: FloatArray,
@@ -455,7 +478,7 @@ class VortexLatticeModel(AerodynamicModel):
         nodes, span, chord, cores = self._combined_lattice(s, circulation)
         lattice_velocities(targets, nodes, span, chord, cores, out)
         if wake_targets is not None and wake_out is not None:
-            wake_cores = np.full_like(cores, self.wake_core_radius**2)
+            wake_cores = np.maximum(cores, self.wake_core_radius**2)
             lattice_velocities(wake_targets, nodes, span, chord, wake_cores, wake_out)
 
     def _flow_velocities(

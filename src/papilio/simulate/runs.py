@@ -1,0 +1,302 @@
+"""Run modes on one step loop: tethered, prescribed, free flight, attitude prescribed.
+
+==================== ============================ ==========================================
+mode                 free coordinates             seed
+==================== ============================ ==========================================
+tethered             none (thorax fixed)          001 Sec. III A; 000 Sec. 4.2
+prescribed           none (thorax trajectory)     001 Sec. III B
+free_flight          thorax (6), after a lead-in  001 Sec. IV, eq. (5), tau_cont1 = 0
+attitude_prescribed  thorax translation (3)       003 eqs. (7)-(10)
+==================== ============================ ==========================================
+
+Free flight (seed 001 Sec. IV) starts "from the steady periodic state of the prescribed
+simulation": the run first flaps ``free_flight.prescribed_flaps`` prescribed flaps (thorax on
+its trajectory, the wake building up), then at a transition from upstroke to downstroke
+(``t = 0``: the lead-in runs over negative times) removes the extra control forces and frees
+the thorax; the same aerodynamics model (and wake) carries on.
+
+Attitude prescribed (seed 003): the attitude follows the trajectory's ``theta_t`` (or seed
+003's body-rotation law) and the joints their kinematics; the translation is free. Seed 003's
+eqs. (7)-(10) move a point mass by ``m a = F_air + m g``; with the multibody model the
+free translational equations are exactly that law for the animal's centre of mass (the
+thorax moves with it plus the internal motion of the wings and abdomen).
+
+From Python::
+
+    from papilio.io.case import load_case
+    from papilio.simulate import Simulation
+    sim = Simulation(load_case("cases/yokoyama2013_tethered.toml").with_flaps(2))
+    sim.loop.add_hook(lambda loop: print(loop.t), every=10)   # e.g. VTK frames
+    result = sim.run()                  # RunResult(dataset, summary)
+    sim.aero                            # the aerodynamics model (VortexLatticeModel, ...)
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import xarray as xr
+
+from papilio.dynamics import ButterflyModel, Partition
+from papilio.errors import DivergenceError
+from papilio.kinematics import nondimensional_numbers
+from papilio.kinematics.nondimensional import froude_number, reynolds_number
+from papilio.simulate.added_mass import AddedMassEstimate
+from papilio.simulate.aero_setup import build_aerodynamics, wing_lattice
+from papilio.simulate.coupling import WING_BODIES, AeroCoupling
+from papilio.simulate.loop import DivergenceLimits, StepLoop
+from papilio.simulate.motion import PrescribedMotion
+from papilio.simulate.results import build_dataset
+from papilio.simulate.system import FullSystem
+
+if TYPE_CHECKING:
+    from papilio.io.case import Case
+
+#: Free coordinates of each mode, seed 001 coordinate order.
+FREE_COORDINATES: dict[str, tuple[int, ...]] = {
+    "tethered": (),
+    "prescribed": (),
+    "free_flight": (0, 1, 2, 3, 4, 5),
+    "attitude_prescribed": (0, 1, 2),
+}
+#: ``progress(flap, n_flaps, t)`` after each completed flap (lead-in flaps count negative).
+Progress = Callable[[int, int, float], None]
+
+
+@dataclass
+class RunResult:
+    """What a run returns.
+
+    Attributes
+    ----------
+    dataset
+        The results (``results.nc`` contents).
+    summary
+        Scalars of the run (see :func:`summarize`).
+    """
+
+    dataset: xr.Dataset
+    summary: dict[str, Any]
+
+
+class Simulation:
+    """A case made ready to run: model, aerodynamics, coupling and step loop.
+
+    Parameters
+    ----------
+    case
+        A validated case (:func:`papilio.io.case.load_case`).
+    aero
+        An aerodynamics model to use instead of the case's (surfaces: left, right wing).
+    """
+
+    def __init__(self, case: Case, aero: Any | None = None) -> None:
+        self.case = case
+        b = case.butterfly
+        self.model = ButterflyModel(b.bodies, b.joints, gravity=case.flow.gravity)
+        self.system = FullSystem(self.model)
+        freestream = np.array([case.flow.speed, 0.0, 0.0])
+        a = case.aerodynamics
+        if aero is None:
+            age = None if a.max_wake_age_periods is None else a.max_wake_age_periods * case.period
+            options: dict[str, Any] = {}
+            if a.model == "quasi_steady":
+                options = {"added_mass": a.added_mass, "rotational": a.rotational}
+            aero = build_aerodynamics(b, a.model, case.flow.density, freestream,
+                                      n_chord=a.n_chord, n_span=a.n_span, wake=a.wake,
+                                      max_wake_age=age, tip_chord_fraction=a.tip_chord_fraction,
+                                      options=options)
+        self.aero = aero
+        self.coupling = AeroCoupling(self.system, aero)
+        self.motion = PrescribedMotion(case.kinematics, case.thorax)
+        lead = case.free_flight.prescribed_flaps if case.mode == "free_flight" else 0
+        self.lead_flaps = lead
+        first = () if lead else FREE_COORDINATES[case.mode]
+        limits = DivergenceLimits(case.free_flight.max_displacement,
+                                  case.free_flight.max_attitude)
+        added = None
+        if (a.model == "vlm" and a.added_mass_stabilization
+                and FREE_COORDINATES[case.mode]):
+            nodes = wing_lattice(b, a.n_chord, a.n_span, a.tip_chord_fraction)
+            added = AddedMassEstimate(self.system, {w: nodes for w in WING_BODIES},
+                                      case.flow.density)
+        self.loop = StepLoop(self.system, self.coupling, self.motion,
+                             Partition.from_free(15, first), case.dt,
+                             integrator=case.time.integrator, limits=limits,
+                             record_every=case.record_every, added_mass=added)
+        self.wall_s = 0.0
+
+    def initial_state(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """``(t0, q0, qd0)``: the prescribed motion at ``t0`` (lead-in flaps before 0)."""
+        t0 = -self.lead_flaps * self.case.period
+        q0, qd0, _ = self.motion.evaluate(t0)
+        if self.case.mode == "attitude_prescribed" and self.case.initial_velocity is not None:
+            # the thorax COM velocity is given; the thorax translation rates follow
+            qd0[0], qd0[1], qd0[2] = (*self.case.initial_velocity, 0.0)
+        return t0, q0, qd0
+
+    def run(self, progress: Progress | None = None) -> RunResult:
+        """Run the case; returns the dataset and the summary.
+
+        Raises
+        ------
+        papilio.errors.DivergenceError
+            With ``.dataset`` and ``.summary`` holding the results up to the divergence.
+        """
+        case = self.case
+        spf = case.time.steps_per_flap
+        start = _time.perf_counter()
+        t0, q0, qd0 = self.initial_state()
+        try:
+            self.loop.start(t0, q0, qd0)
+            for flap in range(-self.lead_flaps, case.time.flaps):
+                if flap == 0 and self.lead_flaps:
+                    self.loop.release(Partition.from_free(15, FREE_COORDINATES[case.mode]))
+                self.loop.run(spf)
+                if progress is not None:
+                    progress(flap + 1, case.time.flaps, self.loop.t)
+        except DivergenceError as err:
+            self.wall_s = _time.perf_counter() - start
+            result = self.result(diverged=err.time)
+            err.dataset = result.dataset  # type: ignore[attr-defined]
+            err.summary = result.summary  # type: ignore[attr-defined]
+            raise
+        self.wall_s = _time.perf_counter() - start
+        return self.result()
+
+    def attributes(self) -> dict[str, Any]:
+        """Global attributes of the results dataset."""
+        c = self.case
+        nd = dimensionless(c)
+        return {
+            "case": c.name, "mode": c.mode, "preset": c.preset, "source": c.source,
+            "aerodynamics": c.aerodynamics.model.replace("_", "-"),
+            "wake": c.aerodynamics.wake if c.aerodynamics.model == "vlm" else "none",
+            "n_chord": c.aerodynamics.n_chord, "n_span": c.aerodynamics.n_span,
+            "period_s": c.period, "flaps": c.time.flaps, "dt_s": c.dt,
+            "steps_per_flap": c.time.steps_per_flap, "integrator": c.time.integrator,
+            "prescribed_flaps_before_release": self.lead_flaps,
+            "release_time_s": 0.0 if c.mode == "free_flight" else math.nan,
+            "flight_speed_m_s": c.flow.speed, "density_kg_m3": c.flow.density,
+            "gravity_m_s2": c.flow.gravity,
+            "weight_N": c.butterfly.total_mass * c.flow.gravity,
+            "St": nd["St"], "Re": nd["Re"], "k": nd["k"], "Fr": nd["Fr"],
+            "thorax_trajectory": c.thorax_law,
+            "coupling": "explicit: aerodynamic loads once per step at the step's start state",
+            "added_mass_stabilization": int(self.loop.added_mass is not None),
+        }
+
+    def result(self, diverged: float | None = None) -> RunResult:
+        """Dataset and summary of what has run so far."""
+        attrs = self.attributes()
+        if diverged is not None:
+            attrs["diverged_at_s"] = float(diverged)
+        ds = build_dataset(self.loop.records, self.system, attrs,
+                           tethered=self.case.mode == "tethered")
+        summary = summarize(ds, self.case, wall_s=self.wall_s)
+        if diverged is not None:
+            summary["diverged_at_s"] = float(diverged)
+        return RunResult(ds, summary)
+
+
+def run_case(case: Case, progress: Progress | None = None) -> RunResult:
+    """Build and run a case (see :class:`Simulation` for hooks and the aerodynamics model)."""
+    return Simulation(case).run(progress)
+
+
+def dimensionless(case: Case) -> dict[str, float]:
+    """Seed 001's St, Re, k, Fr of the case (St and k are NaN without a flight speed)."""
+    kin, b = case.kinematics, case.butterfly
+    u0 = case.flow.speed
+    if u0 > 0:
+        nd = nondimensional_numbers(kin, b, u0, case.flow.kinematic_viscosity,
+                                    case.flow.gravity or 9.80665)
+        return {"St": nd.strouhal, "Re": nd.reynolds, "k": nd.reduced_frequency,
+                "Fr": nd.froude}
+    fk = kin.joint_kinematics()
+    c1, f, y = fk.beta.amplitudes[0], fk.frequency, b.wing_tip_length
+    return {"St": math.nan, "Re": reynolds_number(c1, f, y, case.flow.kinematic_viscosity),
+            "k": math.nan, "Fr": froude_number(c1, f, y, case.flow.gravity or 9.80665)}
+
+
+def last_flap(ds: xr.Dataset, period: float) -> xr.Dataset:
+    """The samples of the last complete flap ``[t_end - T, t_end)`` (uniform samples)."""
+    t = ds["time"].values
+    if t.size == 0:
+        return ds
+    eps = 1e-9 * period
+    t_end = t[-1]
+    if t_end - t[0] < period - eps:
+        return ds.isel(time=slice(0, max(1, t.size - 1)))
+    mask = (t >= t_end - period - eps) & (t < t_end - eps)
+    return ds.isel(time=np.nonzero(mask)[0])
+
+
+def _json_float(x: float) -> float | None:
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def summarize(ds: xr.Dataset, case: Case, wall_s: float = 0.0) -> dict[str, Any]:
+    """Scalars of a run.
+
+    Always: ``mean_lift_N``, ``mean_drag_N``, ``mean_pitching_moment_Nm`` (aerodynamic, about
+    the thorax COM, nose-up positive, over the last complete flap), ``weight_N``, ``St``,
+    ``Re``, ``k``, ``Fr``, mean powers, ``wall_s``. Tethered: the sensor's mean upward and
+    streamwise force, torque, and the phase ``t/T`` of the peak upward force. Free flight:
+    ``thorax_pitch_start_rad`` (at the release), ``thorax_pitch_end_rad``, the pitch at the end
+    of each free flap, ``thorax_dx_m`` (streamwise, lab x) and ``thorax_dz_m`` (vertical, lab
+    y: seed 000's z) from the release to the end.
+    """
+    T = case.period
+    lf = last_flap(ds, T)
+    nd = dimensionless(case)
+    out: dict[str, Any] = {
+        "case": case.name, "mode": case.mode,
+        "aerodynamics": ds.attrs.get("aerodynamics"), "wake": ds.attrs.get("wake"),
+        "period_s": T, "dt_s": case.dt, "flaps": case.time.flaps,
+        "t_end_s": float(ds["time"].values[-1]) if ds.sizes["time"] else 0.0,
+        "mean_lift_N": float(lf["lift"].mean()) if lf.sizes["time"] else math.nan,
+        "mean_drag_N": float(lf["drag"].mean()) if lf.sizes["time"] else math.nan,
+        "mean_pitching_moment_Nm": float(lf["pitching_moment"].mean())
+        if lf.sizes["time"] else math.nan,
+        "weight_N": case.butterfly.total_mass * case.flow.gravity,
+        "St": nd["St"], "Re": nd["Re"], "k": nd["k"], "Fr": nd["Fr"],
+        "mean_power_air_W": float(lf["power_air"].mean()) if lf.sizes["time"] else math.nan,
+        "mean_power_1_W": float(lf["power_1"].mean()) if lf.sizes["time"] else math.nan,
+        "mean_power_2_W": float(lf["power_2"].mean()) if lf.sizes["time"] else math.nan,
+    }
+    out["lift_to_weight"] = out["mean_lift_N"] / out["weight_N"] if out["weight_N"] else math.nan
+    if case.mode == "tethered" and lf.sizes["time"]:
+        up = lf["sensor_force"].sel(axis="y").values
+        t = lf["time"].values
+        out["mean_upward_force_N"] = float(up.mean())
+        out["mean_streamwise_force_N"] = float(lf["sensor_force"].sel(axis="x").mean())
+        out["mean_sensor_torque_Nm"] = float(lf["sensor_torque"].mean())
+        out["peak_upward_force_N"] = float(up.max())
+        out["peak_upward_force_phase"] = float(np.mod(t[int(np.argmax(up))] / T, 1.0))
+        lift = lf["lift"].values
+        out["peak_lift_phase"] = float(np.mod(t[int(np.argmax(lift))] / T, 1.0))
+    if case.mode in ("free_flight", "attitude_prescribed") and ds.sizes["time"]:
+        t = ds["time"].values
+        i0 = int(np.argmin(np.abs(t - 0.0))) if case.mode == "free_flight" else 0
+        q = ds["q"].values
+        out["thorax_pitch_start_rad"] = float(q[i0, 4])
+        out["thorax_pitch_end_rad"] = float(q[-1, 4])
+        out["thorax_dx_m"] = float(q[-1, 0] - q[i0, 0])
+        out["thorax_dz_m"] = float(q[-1, 1] - q[i0, 1])
+        ends = []
+        for k in range(1, case.time.flaps + 1):
+            j = np.nonzero(np.abs(t - (t[i0] + k * T)) < 1e-6 * T)[0]
+            if j.size:
+                ends.append(float(q[j[0], 4]))
+        out["thorax_pitch_flap_ends_rad"] = ends
+        out["thorax_vx_end_m_s"] = float(ds["qd"].values[-1, 0])
+        out["thorax_vy_end_m_s"] = float(ds["qd"].values[-1, 1])
+    out["wall_s"] = float(wall_s)
+    return {k: (_json_float(x) if isinstance(x, float) else x) for k, x in out.items()}
