@@ -18,6 +18,7 @@
 #                        a 2-core machine, where its kernels use 3/4 of the Numba pool)
 #   PTERA_WAKE           the peer's wake, free (default) or prescribed
 #   PAPILIO_WAKE         papilio's wake, free (default) or rigid
+#   PTERA_HISTORY        if set, the peer also writes t, CL, CDi of every step to this file
 # The peer's venv:
 #   python3 -m venv /work/ptera-venv && /work/ptera-venv/bin/pip install pterasoftware==5.1.0
 set -euo pipefail
@@ -32,6 +33,10 @@ ptera_python="${PTERA_PYTHON:-/work/ptera-venv/bin/python}"
 ptera_threads="${PTERA_NUMBA_THREADS:-3}"
 ptera_wake="${PTERA_WAKE:-free}"
 papilio_wake="${PAPILIO_WAKE:-free}"
+ptera_extra=()
+if [[ -n "${PTERA_HISTORY:-}" ]]; then
+    ptera_extra=(--history "$PTERA_HISTORY")
+fi
 
 if [[ ! -x "$ptera_python" ]] || ! "$ptera_python" -c "import pterasoftware" 2>/dev/null; then
     cat >&2 <<EOF
@@ -54,7 +59,7 @@ ours="$("$papilio_python" "$here/flapping_wing.py" "$nc" "$ns" "$steps" --wake "
     | tail -n 1)"
 echo "$ours"
 peer="$(NUMBA_NUM_THREADS="$ptera_threads" "$ptera_python" "$here/pterasoftware_flapping_wing.py" \
-    "$nc" "$ns" "$steps" --wake "$ptera_wake" | tail -n 1)"
+    "$nc" "$ns" "$steps" --wake "$ptera_wake" "${ptera_extra[@]}" | tail -n 1)"
 echo "$peer"
 
 field() { # field NAME LINE -> the value of NAME=... in LINE

@@ -85,3 +85,23 @@ def test_ring_influence_equals_sum_of_its_four_segments() -> None:
             segment_velocities(points.T.copy(), starts, ends, strengths, 1e-6, v)
             np.testing.assert_allclose(out[:, i * 3 + j], np.einsum("ij,ji->i", normals, v),
                                        rtol=1e-11, atol=1e-13)
+
+
+def test_zero_length_segments_and_targets_on_nodes_give_zero_not_nan() -> None:
+    # a lattice whose last column collapses to one node (a wing closed to a point at its tip)
+    nodes = np.zeros((3, 3, 3))
+    nodes[..., 0] = np.array([0.0, 0.5, 1.0])[:, None]
+    nodes[..., 1] = np.array([0.0, 1.0, 1.0])[None, :]
+    nodes[:, 2, 0] = 0.5  # tip column: one point
+    rings = np.ones((2, 2))
+    span, chord = net_segment_strengths(rings)
+    targets = np.ascontiguousarray(nodes.reshape(-1, 3).T)  # every node, tip point included
+    out = np.zeros_like(targets)
+    lattice_velocities(targets, np.ascontiguousarray(np.moveaxis(nodes, -1, 0)), span, chord,
+                       np.zeros(3), out)
+    assert np.all(np.isfinite(out))
+    starts, ends, strengths = _as_segments(nodes, rings)
+    direct = np.zeros_like(targets)
+    segment_velocities(targets, starts, ends, strengths, 0.0, direct)
+    assert np.all(np.isfinite(direct))
+    np.testing.assert_allclose(out, direct, rtol=1e-12, atol=1e-12)

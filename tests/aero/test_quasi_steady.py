@@ -121,3 +121,86 @@ def test_invalid_inputs_raise() -> None:
         QuasiSteadyModel([surf], -1.0, np.zeros(3))
     with pytest.raises(ConfigError, match="freestream"):
         QuasiSteadyModel([surf], RHO, np.zeros(2))
+
+
+def _cl_cd_by_hand(alpha_deg: float) -> tuple[float, float]:
+    """REFERENCES §5 written out with math (independent of the module's functions)."""
+    import math
+
+    cl = 0.225 + 1.58 * math.sin(math.radians(2.13 * alpha_deg - 7.20))
+    cd = 1.92 - 1.55 * math.cos(math.radians(2.04 * alpha_deg - 9.82))
+    return cl, cd
+
+
+@pytest.mark.parametrize("force_axes", ["wind", "wing"])
+@pytest.mark.parametrize("alpha_deg", [20.0, 60.0])
+def test_translating_plate_force_axes(alpha_deg: float, force_axes: str) -> None:
+    """Plate (chord c along +x from the leading edge, span b) pitched nose up by alpha and
+    moving at U along -x (relative wind +x), q = 0.5 rho U^2 c b. By hand, with chord unit
+    vector c = (cos a, 0, -sin a) and normal n = (sin a, 0, cos a):
+    wind axes F = q (CD, 0, CL); wing axes (seed 004) F = q (CL n - CD c)
+    = q (CL sin a - CD cos a, 0, CL cos a + CD sin a): normal force along +n (the air crosses
+    the plate toward +n), chordwise force toward the leading edge. E.g. alpha = 20 deg:
+    CL = 1.1403, CD = 0.5911. Tolerance 1e-12 relative (exact up to rounding)."""
+    c, b, u = 0.1, 0.6, 3.0
+    a = np.radians(alpha_deg)
+    surf = LiftingSurface.from_planform(rectangular_planform(c, b), 3, 12)
+    kin = [SurfaceKinematics(np.zeros(3), _rot_y(a), velocity=np.array([-u, 0.0, 0.0]))]
+    f = QuasiSteadyModel([surf], RHO, np.zeros(3), force_axes=force_axes).start(0.0, kin)
+    cl, cd = _cl_cd_by_hand(alpha_deg)
+    q = 0.5 * RHO * u**2 * c * b
+    if force_axes == "wind":
+        expected = q * np.array([cd, 0.0, cl])
+    else:
+        expected = q * np.array(
+            [cl * np.sin(a) - cd * np.cos(a), 0.0, cl * np.cos(a) + cd * np.sin(a)]
+        )
+    np.testing.assert_allclose(f[0].force, expected, rtol=1e-12, atol=1e-14)
+    if alpha_deg == 20.0:
+        assert (cl, cd) == (pytest.approx(1.1403, abs=1e-4), pytest.approx(0.5911, abs=1e-4))
+
+
+@pytest.mark.parametrize("w_sign", [1.0, -1.0])
+def test_wing_axes_signs(w_sign: float) -> None:
+    """Level plate (chord +x, normal +z) in a relative wind (U cos b, 0, +-U sin b), b = 30
+    deg: wing-axes force q (-CD(b), 0, +-CL(b)). The normal force follows the wind's normal
+    component (it resists the plate's motion through the air), the chordwise force points to
+    the leading edge whichever side the flow comes from (1e-12 relative)."""
+    c, b, u, beta = 0.08, 0.5, 2.0, np.radians(30.0)
+    surf = LiftingSurface.from_planform(rectangular_planform(c, b), 2, 6)
+    wind = u * np.array([np.cos(beta), 0.0, w_sign * np.sin(beta)])
+    f = QuasiSteadyModel([surf], RHO, wind, force_axes="wing").start(
+        0.0, [SurfaceKinematics(np.zeros(3), np.eye(3))]
+    )[0].force
+    cl, cd = _cl_cd_by_hand(30.0)
+    q = 0.5 * RHO * u**2 * c * b
+    np.testing.assert_allclose(f, q * np.array([-cd, 0.0, w_sign * cl]), rtol=1e-12, atol=1e-14)
+
+
+def test_centroid_element_of_revolving_plate() -> None:
+    """Rectangular plate (chord c, root on the axis, length R) revolving at Omega, alpha =
+    30 deg, one element at the area centroid r = R/2 with the whole area c R: lift
+    0.5 rho CL c R (Omega R / 2)^2 (vs R^3 / 3 for strips) and drag likewise with CD, acting
+    at the centroid (c / 2, R / 2) of the plate (1e-12 relative)."""
+    c, big_r, omega = 0.05, 0.3, 12.0
+    a = np.radians(30.0)
+    surf = LiftingSurface.from_planform(rectangular_planform(c, big_r), 2, 10)
+    kin = [SurfaceKinematics(np.zeros(3), _rot_y(a), angular_velocity=np.array([0, 0, omega]))]
+    cl, cd = _cl_cd_by_hand(30.0)
+    q = 0.5 * RHO * c * big_r * (omega * big_r / 2) ** 2
+    wind = QuasiSteadyModel([surf], RHO, np.zeros(3), elements="centroid").start(0.0, kin)[0]
+    assert wind.panel_forces.shape == (1, 1, 3)
+    np.testing.assert_allclose(wind.force, [q * cd, 0.0, q * cl], rtol=1e-12, atol=1e-14)
+    centroid = _rot_y(a) @ np.array([c / 2, big_r / 2, 0.0])
+    np.testing.assert_allclose(wind.panel_points[0, 0], centroid, atol=1e-15)
+
+
+def test_invalid_force_axes_and_elements() -> None:
+    """Unknown force_axes / elements raise ConfigError naming the option."""
+    surf = LiftingSurface.from_planform(rectangular_planform(0.1, 0.5), 2, 4)
+    with pytest.raises(ConfigError, match="force_axes"):
+        QuasiSteadyModel([surf], RHO, np.zeros(3), force_axes="body")
+    with pytest.raises(ConfigError, match="force_axes"):
+        QuasiSteadyModel([surf], RHO, np.zeros(3), force_axes=None)  # type: ignore[arg-type]
+    with pytest.raises(ConfigError, match="elements"):
+        QuasiSteadyModel([surf], RHO, np.zeros(3), elements="panels")

@@ -231,3 +231,57 @@ def test_butterfly_body_shapes_from_preset() -> None:
     thorax, abdomen = butterfly_body_shapes(b)
     assert thorax.semi_axes[0] == b.thorax_shape.semi_length
     assert abdomen.center[0] == -b.abdomen_shape.semi_length
+
+
+def test_series_writer_points_and_flow_fields(tmp_path: Path) -> None:
+    from papilio.analysis.flowfield import FlowField, UniformGrid
+
+    grid = UniformGrid.from_bounds((0, 0, 0), (1, 1, 0), (3, 2, 1))
+    writer = VtkSeriesWriter(tmp_path, rotation=LAB_FROM_INERTIAL)
+    pts = [RNG.normal(size=(4, 3)), RNG.normal(size=(6, 3))]
+    for n, p in enumerate(pts):
+        writer.add_points("tracers", 0.1 * n, p, {"age": np.arange(len(p), dtype=float)})
+        vel = RNG.normal(size=(*grid.shape, 3))
+        writer.add_flow_field("flow", 0.1 * n, FlowField(grid, vel))
+    writer.close()
+    vtk = tmp_path / "vtk"
+    assert [e.file for e in read_pvd(vtk / "tracers.pvd")] == ["tracers_000000.vtp",
+                                                               "tracers_000001.vtp"]
+    back = read_vtk_xml(vtk / "tracers_000001.vtp")
+    np.testing.assert_allclose(back["points"], pts[1] @ LAB_FROM_INERTIAL.T, atol=1e-15)
+    assert back["n_verts"] == 6
+    flow = read_vtk_xml(vtk / "flow_000001.vti")
+    np.testing.assert_array_equal(flow["point_data"]["velocity"],
+                                  vel.transpose(2, 1, 0, 3).reshape(-1, 3))
+    assert [e.time for e in read_pvd(vtk / "flow.pvd")] == [0.0, 0.1]
+    with pytest.raises(ValueError, match="reserved"):
+        VtkSeriesWriter(tmp_path / "x").add_points("wake", 0.0, np.zeros((1, 3)))
+
+
+def test_body_spheroids_follow_the_dynamics_poses(tmp_path: Path) -> None:
+    """Thorax and abdomen drawn from ButterflyModel.body_states: the abdomen's rear pole is
+    2 l_a behind its joint along -i_a, the thorax's nose l_t ahead of its COM along i_t."""
+    from papilio.dynamics import ButterflyModel
+    from papilio.morphology import load_preset
+
+    b = load_preset("parantica_sita_b")
+    dyn = ButterflyModel(b.bodies, b.joints)
+    q = np.zeros(15)
+    q[0:3] = [0.01, 0.02, -0.003]
+    q[4] = np.radians(20.0)  # thorax pitch
+    q[8] = -0.3  # theta_a = 0.3 rad, abdomen tip up
+    states = dyn.body_states(q)
+    shapes = butterfly_body_shapes(b)
+    with VtkSeriesWriter(tmp_path, body_shapes=shapes) as writer:
+        model = tiny_model(1, 1)
+        model.start(0.0, flap(0.0))
+        writer.add_step(0.0, model, body_poses=states)
+    body = read_vtk_xml(tmp_path / "vtk" / "body_000000.vtp")
+    n_nodes = (12 + 1) * (16 + 1)
+    thorax, abdomen = body["points"][:n_nodes], body["points"][n_nodes:]
+    i_t, i_a = states["thorax"].rotation[:, 0], states["abdomen"].rotation[:, 0]
+    np.testing.assert_allclose(thorax[0], states["thorax"].position
+                               + b.thorax_shape.semi_length * i_t, atol=1e-15)
+    np.testing.assert_allclose(abdomen[-1], states["abdomen"].position
+                               - 2 * b.abdomen_shape.semi_length * i_a, atol=1e-15)
+    np.testing.assert_array_equal(body["cell_data"]["surface"][[0, -1]], [0, 1])

@@ -102,3 +102,38 @@ def test_flyer_case_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> 
         bad.write_text(text)
         assert main(["flyer", str(bad)]) == 2
         assert key in capsys.readouterr().err
+
+
+def test_flyer_force_axes_options(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """--force-axes wing --elements centroid --no-pitch-rate --heave 0.1 reach the case and
+    give the API's numbers (1e-12); a bad --force-axes is refused by argparse (exit 2), a bad
+    aero.force_axes in a case file gives exit 2 naming the key."""
+    from dataclasses import replace
+
+    from papilio.mechanism.flyer import FlyerConfig, simulate_flyer
+
+    out = _json(capsys, ["flyer", "--force-axes", "wing", "--elements", "centroid",
+                         "--no-pitch-rate", "--heave", "0.1", "--json"])
+    case = out["case"]
+    assert (case["aero"]["force_axes"], case["aero"]["elements"]) == ("wing", "centroid")
+    assert case["flight"]["pitch_rate_in_velocity"] is False
+    assert case["flight"]["heave_amplitude_m"] == 0.1
+    cfg = FlyerConfig()
+    cfg = replace(
+        cfg,
+        aero=replace(cfg.aero, force_axes="wing", elements="centroid"),
+        flight=replace(cfg.flight, pitch_rate_in_velocity=False, heave_amplitude_m=0.1),
+    )
+    res = simulate_flyer(cfg)
+    assert out["mean_lift_N"] == pytest.approx(res.mean_lift, rel=1e-12)
+    assert out["mean_thrust_N"] == pytest.approx(res.mean_thrust, rel=1e-12)
+    with pytest.raises(SystemExit) as exc:
+        main(["flyer", "--force-axes", "body"])
+    assert exc.value.code == 2
+    assert "--force-axes" in capsys.readouterr().err
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[aero]\nforce_axes = 'normal'\n")
+    assert main(["flyer", str(bad)]) == 2
+    assert "aero.force_axes" in capsys.readouterr().err
+    assert main(["flyer", "--aero", "vlm", "--force-axes", "wing"]) == 2
+    assert "aero.force_axes" in capsys.readouterr().err

@@ -7,9 +7,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from papilio.errors import ConfigError
+from papilio.aero.interface import AerodynamicModel, SurfaceKinematics, SurfaceLoads
+from papilio.errors import ConfigError, DivergenceError
 from papilio.mechanism.flyer import (
+    FORCE_BOUND_WEIGHTS,
     FlyerConfig,
+    config_from_dict,
     flyer_kinematics,
     make_aero_model,
     simulate_flyer,
@@ -107,3 +110,113 @@ def test_vlm_switch_reports_missing_panel_method(monkeypatch: pytest.MonkeyPatch
     cfg = FlyerConfig()
     with pytest.raises(ConfigError, match="VortexLatticeModel is not available"):
         make_aero_model("vlm", wing_surfaces(cfg.wing), 1.225, np.zeros(3))
+
+
+def test_hover_without_pitch_wing_axes_matches_hand_integral() -> None:
+    """Seed 004's wing axes in the hover case above: at alpha = 90 deg the normal
+    coefficient is CL(90 deg) = 0.1010 (not CD(90 deg) = 3.4609), so the mean lift is the
+    integral above with CL(90); the chordwise CD(90) force points to the leading edge
+    (+x_I for a level body), giving a mean 'thrust'
+    rho CD(90) <phi_dot^2> int r^2 c dr with no flow along the chord at all. Tolerance 1e-3
+    (as above)."""
+    cfg = FlyerConfig()
+    cfg = replace(
+        cfg,
+        flight=replace(cfg.flight, speed_m_s=0.0, pitch_mean_deg=0.0, pitch_amplitude_deg=0.0),
+        wing=replace(cfg.wing, n_span=80),
+        aero=replace(cfg.aero, force_axes="wing"),
+        run=replace(cfg.run, steps_per_cycle=240),
+    )
+    res = simulate_flyer(cfg)
+    kin = flyer_kinematics(cfg)
+    flap = np.array([kin.flap(t) for t in res.time])
+    r = cfg.wing.semi_span_m
+    integral = 1.5 * (r / cfg.wing.aspect_ratio) * r**3 * (1 / 3 - 1 / 5)
+    rho = cfg.flight.density_kg_m3
+    cl90 = 0.225 + 1.58 * np.sin(np.radians(2.13 * 90 - 7.20))
+    cd90 = 1.92 - 1.55 * np.cos(np.radians(2.04 * 90 - 9.82))
+    lift = -rho * cl90 * np.mean(flap[:, 1] * np.abs(flap[:, 1]) * np.cos(flap[:, 0])) * integral
+    thrust = rho * cd90 * np.mean(flap[:, 1] ** 2) * integral
+    assert res.mean_lift == pytest.approx(lift, rel=1e-3)
+    assert res.mean_thrust == pytest.approx(thrust, rel=1e-3)
+
+
+def test_quasi_steady_options_validated() -> None:
+    """aero.force_axes / aero.elements / flight.heave_amplitude_m are checked by name; the
+    quasi-steady options are refused with the panel method."""
+    for data, key in (
+        ({"aero": {"force_axes": "body"}}, "aero.force_axes"),
+        ({"aero": {"force_axes": 1}}, "aero.force_axes"),
+        ({"aero": {"elements": "panels"}}, "aero.elements"),
+        ({"aero": {"model": "vlm", "force_axes": "wing"}}, "aero.force_axes"),
+        ({"flight": {"heave_amplitude_m": -0.1}}, "flight.heave_amplitude_m"),
+    ):
+        with pytest.raises(ConfigError, match=key):
+            config_from_dict(data)
+    cfg = config_from_dict({"aero": {"force_axes": "wing", "elements": "centroid"}})
+    assert (cfg.aero.force_axes, cfg.aero.elements) == ("wing", "centroid")
+
+
+def test_heave_law() -> None:
+    """Seed 004's vertical displacement |h sin(pi t / T)|, h = 0.1 m: 0 at t = 0 and T,
+    h at T/2; its speed is the derivative (central differences, 1e-6 relative to the peak
+    h pi / T) away from t = k T, and it moves the wings' origin and velocity."""
+    cfg = config_from_dict({"flight": {"heave_amplitude_m": 0.1}})
+    kin = flyer_kinematics(cfg)
+    T = kin.period
+    assert kin.heave(0.0)[0] == 0.0
+    assert kin.heave(T / 2)[0] == pytest.approx(0.1, abs=1e-15)
+    assert kin.heave(T)[0] == pytest.approx(0.0, abs=1e-15)
+    h = 1e-7
+    for t in T * np.array([0.1, 0.4, 0.6, 0.9]):
+        fd = (kin.heave(t + h)[0] - kin.heave(t - h)[0]) / (2 * h)
+        assert kin.heave(t)[1] == pytest.approx(fd, abs=1e-6 * 0.1 * np.pi / T)
+        ks = kin.surfaces(t)[0]
+        assert ks.position[2] == kin.heave(t)[0]
+        assert ks.velocity[2] == kin.heave(t)[1]
+    assert flyer_kinematics(FlyerConfig()).heave(0.3 * T) == (0.0, 0.0)
+
+
+class _FakeAero(AerodynamicModel):
+    """Returns a force of ``big`` N along +z on the right wing from ``t_blow`` [s] on."""
+
+    density = 1.225
+    freestream = np.zeros(3)
+
+    def __init__(self, t_blow: float, big: float) -> None:
+        self.t_blow, self.big = t_blow, big
+
+    @property
+    def n_surfaces(self) -> int:
+        return 2
+
+    def start(self, time: float, kinematics: list[SurfaceKinematics]) -> list[SurfaceLoads]:
+        return self.step(time, kinematics)
+
+    def step(self, time: float, kinematics: list[SurfaceKinematics]) -> list[SurfaceLoads]:
+        fz = self.big if time >= self.t_blow else 0.01
+        return [
+            SurfaceLoads(np.array([0.0, 0.0, fz if k == 0 else 0.01]), np.zeros(3),
+                         np.zeros((0, 0, 3)), np.zeros((0, 0, 3)), np.zeros((0, 0)))
+            for k in range(2)
+        ]
+
+
+def test_divergence_bound_names_the_time(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A fake model whose right-wing force jumps to 1.01 x (1000 weights) at step 150 of
+    120/cycle (t = 1.25 T) raises DivergenceError with that time and cycle 2; a force of
+    0.99 x the bound passes (and enters the mean)."""
+    import papilio.mechanism.flyer as flyer
+
+    cfg = config_from_dict({"run": {"cycles": 2}})
+    period = 1.0 / cfg.mechanism.crank_hz
+    t_blow = 149.5 * period / 120  # first sample at or after: k = 150
+    bound = FORCE_BOUND_WEIGHTS * 20.6e-3 * 9.81
+    monkeypatch.setattr(flyer, "make_aero_model", lambda *a, **k: _FakeAero(t_blow, 1.01 * bound))
+    with pytest.raises(DivergenceError, match=r"right_wing .* t = 0\.208333 s \(cycle 2\)") as e:
+        simulate_flyer(cfg)
+    assert e.value.time == pytest.approx(150 * period / 120, rel=1e-12)
+    assert "1000 x the weight" in str(e.value)
+    monkeypatch.setattr(flyer, "make_aero_model", lambda *a, **k: _FakeAero(t_blow, 0.99 * bound))
+    res = simulate_flyer(cfg)
+    assert res.mean_lift == pytest.approx((90 * (0.99 * bound + 0.01) + 30 * 0.02) / 120)

@@ -120,3 +120,14 @@ def test_gif_and_fallback(tmp_path: Path, snapshots, monkeypatch) -> None:
     assert not (tmp_path / "b.mp4").exists()
     with pytest.raises(ValueError, match="mp4 or .gif"):
         write_animation(snapshots, tmp_path / "c.avi")
+
+
+def test_record_snapshots_carries_tracers(tmp_path: Path) -> None:
+    from papilio.analysis.flowfield import TracerLine
+
+    line = TracerLine((-0.5, -1.0, 0.2), (-0.5, 1.0, 0.2), 4, release_interval=0.1)
+    snaps = record_snapshots(model(), kin, 0.1 * np.arange(4), tracers=line)
+    assert [len(s.tracers) for s in snaps] == [4, 8, 12, 16]
+    np.testing.assert_array_equal(snaps[-1].tracers, line.positions)
+    path = write_animation(snaps, tmp_path / "t.gif", fps=5, view="top")
+    assert iio3.imread(path, index=None).shape[0] == 4

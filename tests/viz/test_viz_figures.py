@@ -48,13 +48,14 @@ def flapped_model(steps: int = 4) -> VortexLatticeModel:
 
 
 def write_results(ds: xr.Dataset, path: Path) -> None:
-    """netCDF4 through h5netcdf where h5py exists; otherwise netCDF3 (scipy), whose writer
-    cannot hold a global attribute named ``mode`` (it clobbers scipy's own ``mode``)."""
+    """As papilio.simulate writes results.nc: netCDF4 through h5netcdf where h5py exists,
+    otherwise netCDF3 (scipy), whose writer cannot hold a global attribute named ``mode`` (it
+    clobbers scipy's own ``mode``): simulate then stores it as ``mode_``."""
     try:
         ds.to_netcdf(path, engine="h5netcdf")
     except (ImportError, ValueError):
         ds = ds.copy()
-        ds.attrs.pop("mode", None)
+        ds.attrs["mode_"] = ds.attrs.pop("mode")
         ds.to_netcdf(path, engine="scipy")
 
 
@@ -127,6 +128,7 @@ def test_plot_command_redraws_figures(tmp_path: Path, capsys) -> None:
     printed = capsys.readouterr().out.split()
     names = {Path(p).name for p in printed}
     assert "aero_loads.png" in names and "wings_and_wake.png" in names
+    assert "sensor_loads.png" in names and "thorax_coordinates.png" not in names  # mode read
     for p in printed:
         assert Path(p).parent == tmp_path / "figures"
         assert_png(Path(p))
@@ -143,3 +145,27 @@ def test_plot_command_errors_are_one_line(tmp_path: Path, capsys, case: str) -> 
     err = capsys.readouterr().err.strip()
     assert err.startswith("papilio: error:") and "\n" not in err
     assert not (target / "figures").exists()
+
+
+def test_reference_overlays_and_stacked_arrows(tmp_path: Path) -> None:
+    ds, ref = make_dataset("free_flight", 21), make_dataset("free_flight", 31)
+    ref["lift"] = 0.5 * ref["lift"]
+    assert_png(figures.plot_aero_loads(ds, tmp_path / "l.png", reference=ref,
+                                       reference_label="lumped vortex"))
+    assert_png(figures.plot_thorax_coordinates(ds, tmp_path / "q.png", reference=ref,
+                                               reference_label="no control"))
+    with pytest.raises(figures.MissingData):
+        figures.plot_aero_loads(ds, tmp_path / "x.png", reference=ds.drop_vars("lift"))
+    model = flapped_model()
+    grid = UniformGrid.from_bounds((-0.5, 0.5, -1.0), (2.5, 1.5, 1.0), (6, 3, 5))
+    field = compute_flow_field(model, grid)
+    assert_png(figures.plot_velocity_plane(field, tmp_path / "s.png", stack=True,
+                                           rotation=LAB_FROM_INERTIAL))
+
+
+def test_plot_all_reads_what_simulate_writes(tmp_path: Path) -> None:
+    results = pytest.importorskip("papilio.simulate.results")
+    path = tmp_path / "results.nc"
+    results.write_dataset(make_dataset("free_flight", 21), str(path))
+    stems = {p.stem for p in figures.plot_all(path, tmp_path / "figures")}
+    assert "thorax_coordinates" in stems and "sensor_loads" not in stems

@@ -32,7 +32,32 @@ Per strip and instant
   not applied in those degenerate cases); near 90 deg the lift's side flips with the sign
   of ``u_p . c``. Seed 004 calls
   the two components "normal" and "chordwise"; its fits are Dickinson's lift and drag
-  coefficients, used here as lift and drag.
+  coefficients, used here as lift and drag (``force_axes = "wind"``, the default).
+* Wing axes (``force_axes = "wing"``, seed 004's reading of its eqs. (21)-(24)): the same two
+  fits are used as the coefficients *normal to the wing plane* (``c_zw = CL``) and *along the
+  chord* (``c_xw = CD``), same ``alpha``, same ``0.5 rho |u_p|^2 A``::
+
+      F = 0.5 rho |u_p|^2 A [ CL(alpha) sign(u_p . n) n  -  CD(alpha) c ]
+
+  Signs. Normal: ``u_p . n > 0`` means the air crosses the plate toward ``+n`` (the plate
+  moves toward ``-n`` through the air), so a force resisting that motion is along
+  ``+sign(u_p . n) n``: the normal force opposes the plate's normal velocity relative to the
+  air (it follows the normal component of the relative wind ``u``). Chordwise: seed 004 calls
+  ``F_xw`` the *thrust* component and reports a positive mean thrust, while ``CD(alpha) >=
+  0.37 > 0`` at every angle; so ``F_xw`` must point forward along the chord, toward the
+  leading edge, i.e. along ``-c`` (``c`` runs from the leading to the trailing edge of the
+  surface's node grid) whatever the flow direction. (A drag-like chordwise force along the
+  flow would point backward in forward flight and could never give positive thrust.)
+  Where ``u_p . n = 0`` the normal side is undefined and the normal force is taken as zero.
+  This reading is not the physical resolution of Dickinson's lift and drag into wing axes
+  (``C_N = CL cos a + CD sin a``, ``C_T = CD cos a - CL sin a``): at 90 deg it puts only
+  ``CL(90 deg) = 0.10`` normal to a plate that meets the flow head-on and ``CD(90 deg) = 3.4``
+  along it. It is offered to reproduce seed 004, not as a better model.
+* Elements (``elements``): ``"strips"`` (default) as above; ``"centroid"`` lumps each surface
+  into one element, seed 004's ``F = 0.5 c rho U^2 S`` with ``U`` the relative velocity at
+  the wing centroid (eq. (19)): reference point the surface's area centroid, area ``S`` the
+  whole surface, chord direction and normal the area-weighted means of the strips', chord
+  (for the added-mass and rotational terms) the area-weighted mean strip chord.
 * Added mass (optional, Sane & Dickinson 2002): ``F = -rho pi c^2 / 4 * A / c * a_n n``,
   ``a_n`` the rate of change of the strip's mid-chord normal velocity (backward difference
   between successive calls; zero at :meth:`QuasiSteadyModel.start`).
@@ -41,7 +66,8 @@ Per strip and instant
   component about the strip's span vector ``s = n x c`` and ``x0`` the pitch axis as a fraction
   of the chord from the leading edge (``pivot_chord_fraction``, default 0).
 
-Outputs follow :class:`~papilio.aero.interface.SurfaceLoads` with one "panel" per strip:
+Outputs follow :class:`~papilio.aero.interface.SurfaceLoads` with one "panel" per strip (per
+element with ``elements = "centroid"``, then ``n_strips = 1``):
 ``panel_forces``/``panel_points`` are ``(1, n_strips, 3)`` (inertial frame) and
 ``pressure_jump`` ``(1, n_strips)`` is the strip's normal force over its area [Pa].
 """
@@ -57,6 +83,11 @@ from papilio.errors import ConfigError
 
 FloatArray = NDArray[np.float64]
 
+#: Accepted values of :class:`QuasiSteadyModel`'s ``force_axes``.
+FORCE_AXES: tuple[str, ...] = ("wind", "wing")
+#: Accepted values of :class:`QuasiSteadyModel`'s ``elements``.
+ELEMENTS: tuple[str, ...] = ("strips", "centroid")
+
 
 def dickinson_lift(alpha: ArrayLike) -> FloatArray:
     """Dickinson et al. (1999) lift coefficient at angle of attack ``alpha`` [rad]."""
@@ -71,9 +102,17 @@ def dickinson_drag(alpha: ArrayLike) -> FloatArray:
 
 
 class _Strips:
-    """Strip geometry of one surface in its own frame."""
+    """Strip (or lumped-element) geometry of one surface in its own frame.
 
-    def __init__(self, surface: LiftingSurface) -> None:
+    Parameters
+    ----------
+    surface
+        The surface; one strip per column of its node grid.
+    lumped
+        One element for the whole surface at its area centroid (``elements = "centroid"``).
+    """
+
+    def __init__(self, surface: LiftingSurface, lumped: bool = False) -> None:
         nodes = surface.nodes
         le = 0.5 * (nodes[0, :-1] + nodes[0, 1:])
         te = 0.5 * (nodes[-1, :-1] + nodes[-1, 1:])
@@ -84,12 +123,26 @@ class _Strips:
         self.c_hat = chord_vec / self.chord[:, None]
         self.area = surface.areas.sum(axis=0)
         n = (surface.normals * surface.areas[..., None]).sum(axis=0)
+        if lumped:
+            w = self.area / self.area.sum()
+            c_mean = (w[:, None] * self.c_hat).sum(axis=0)
+            self.c_hat = (c_mean / np.linalg.norm(c_mean))[None, :]
+            n = n.sum(axis=0, keepdims=True)
+            # panel centroids (mean of the four corners; exact for parallelograms)
+            corners = nodes[:-1, :-1] + nodes[:-1, 1:] + nodes[1:, 1:] + nodes[1:, :-1]
+            centroid = (0.25 * corners * surface.areas[..., None]).sum(axis=(0, 1))
+            centroid /= surface.areas.sum()
+            self.chord = np.array([float(np.sum(w * self.chord))])
+            self.area = np.array([float(self.area.sum())])
+            self.quarter = centroid[None, :]
+            self.mid = centroid[None, :]
+        else:
+            self.quarter = le + 0.25 * chord_vec
+            self.mid = le + 0.5 * chord_vec
         n -= np.sum(n * self.c_hat, axis=-1)[:, None] * self.c_hat
         self.n_hat = n / np.linalg.norm(n, axis=-1)[:, None]
         self.s_hat = np.cross(self.n_hat, self.c_hat)
-        self.quarter = le + 0.25 * chord_vec
-        self.mid = le + 0.5 * chord_vec
-        self.n_strips = le.shape[0]
+        self.n_strips = self.quarter.shape[0]
 
 
 class QuasiSteadyModel(AerodynamicModel):
@@ -109,6 +162,19 @@ class QuasiSteadyModel(AerodynamicModel):
         Include the rotational-circulation normal force.
     pivot_chord_fraction
         Pitch-axis position for the rotational term, fraction of chord from the leading edge.
+    force_axes
+        ``"wind"`` (default): Dickinson's CL perpendicular to the relative wind, CD along it.
+        ``"wing"``: seed 004's reading, CL normal to the wing plane and CD along the chord
+        toward the leading edge (see the module notes for the signs).
+    elements
+        ``"strips"`` (default): one blade element per grid column. ``"centroid"``: one element
+        per surface at its area centroid with the whole area (seed 004 eqs. (23)-(24)).
+
+    Raises
+    ------
+    ConfigError
+        For no surfaces, a density that is not > 0, a free stream that is not 3 finite
+        numbers, or an unknown ``force_axes`` or ``elements``.
     """
 
     def __init__(
@@ -120,6 +186,8 @@ class QuasiSteadyModel(AerodynamicModel):
         rotational: bool = False,
         *,
         pivot_chord_fraction: float = 0.0,
+        force_axes: str = "wind",
+        elements: str = "strips",
     ) -> None:
         if not surfaces:
             raise ConfigError("surfaces: at least one lifting surface is required")
@@ -128,13 +196,19 @@ class QuasiSteadyModel(AerodynamicModel):
         fs = np.asarray(freestream, dtype=float)
         if fs.shape != (3,) or not np.all(np.isfinite(fs)):
             raise ConfigError(f"freestream = {freestream!r}: must be 3 finite numbers (m/s)")
+        if not isinstance(force_axes, str) or force_axes not in FORCE_AXES:
+            raise ConfigError(f"force_axes = {force_axes!r}: must be one of {FORCE_AXES}")
+        if not isinstance(elements, str) or elements not in ELEMENTS:
+            raise ConfigError(f"elements = {elements!r}: must be one of {ELEMENTS}")
+        self.force_axes = force_axes
+        self.elements = elements
         self.surfaces = list(surfaces)
         self.density = float(density)
         self.freestream = fs
         self.added_mass = bool(added_mass)
         self.rotational = bool(rotational)
         self.pivot_chord_fraction = float(pivot_chord_fraction)
-        self._strips = [_Strips(s) for s in self.surfaces]
+        self._strips = [_Strips(s, lumped=elements == "centroid") for s in self.surfaces]
         self._prev_time: float | None = None
         self._prev_vn: list[FloatArray] | None = None
 
@@ -174,15 +248,23 @@ class QuasiSteadyModel(AerodynamicModel):
             un = np.sum(u_p * n_hat, axis=-1)
             safe = np.where(speed > 0.0, speed, 1.0)
             alpha = np.arccos(np.clip(np.abs(uc) / safe, 0.0, 1.0))
-            u_hat = u_p / safe[:, None]
-            # u_hat x s_hat is perpendicular to the flow in the chord-normal plane; its
-            # n-component has the sign of uc, so this points to the side the flow goes to.
-            lift_dir = np.cross(u_hat, s_hat) * (np.sign(un) * np.sign(uc))[:, None]
             q_a = 0.5 * self.density * speed**2 * strips.area
-            forces = q_a[:, None] * (
-                dickinson_lift(alpha)[:, None] * lift_dir
-                + dickinson_drag(alpha)[:, None] * u_hat
-            )
+            if self.force_axes == "wing":
+                # seed 004: CL normal to the plate (resisting its normal motion through the
+                # air), CD along the chord toward the leading edge (its "thrust")
+                forces = q_a[:, None] * (
+                    (dickinson_lift(alpha) * np.sign(un))[:, None] * n_hat
+                    - dickinson_drag(alpha)[:, None] * c_hat
+                )
+            else:
+                u_hat = u_p / safe[:, None]
+                # u_hat x s_hat is perpendicular to the flow in the chord-normal plane; its
+                # n-component has the sign of uc, so this points to the side the flow goes to.
+                lift_dir = np.cross(u_hat, s_hat) * (np.sign(un) * np.sign(uc))[:, None]
+                forces = q_a[:, None] * (
+                    dickinson_lift(alpha)[:, None] * lift_dir
+                    + dickinson_drag(alpha)[:, None] * u_hat
+                )
             forces[speed == 0.0] = 0.0
             chord = strips.chord
             if self.rotational:

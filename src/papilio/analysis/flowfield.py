@@ -83,7 +83,8 @@ class UniformGrid:
         Parameters
         ----------
         lower, upper
-            (3,) corners [m]; on an axis with one point, the point is at ``lower``.
+            (3,) opposite corners [m] (sorted per axis); on an axis with one point, the
+            point is at the smaller coordinate.
         shape
             (nx, ny, nz) point counts.
 
@@ -92,8 +93,9 @@ class UniformGrid:
         UniformGrid
             The grid.
         """
-        lo = np.asarray(lower, dtype=float).reshape(3)
-        hi = np.asarray(upper, dtype=float).reshape(3)
+        a = np.asarray(lower, dtype=float).reshape(3)
+        b = np.asarray(upper, dtype=float).reshape(3)
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
         n = np.asarray(shape, dtype=int)
         spacing = np.where(n > 1, (hi - lo) / np.maximum(n - 1, 1), 1.0)
         return cls(lo, spacing, (int(n[0]), int(n[1]), int(n[2])))

@@ -3,11 +3,17 @@
 Usage::
 
     papilio flyer [CASE.toml] [--aero quasi-steady|vlm] [--wake free|rigid|none]
+                  [--force-axes wind|wing] [--elements strips|centroid]
+                  [--no-pitch-rate] [--heave M]
                   [--cycles N] [--steps-per-cycle N] [--sensitivity] [--json] [--out DIR]
 
 Without a case file the embedded seed-004 defaults are used (see
 :mod:`papilio.mechanism.flyer`). Prints the cycle-mean lift and thrust against the prototype's
 weight; ``--sensitivity`` adds the lift sensitivity factors of seed 004 §4.5 (quasi-steady).
+``--force-axes wing`` and ``--elements centroid`` select seed 004's reading of its quasi-steady
+model (Dickinson's CL normal to the wing plane, CD along the chord; one element per wing at its
+centroid); ``--no-pitch-rate`` drops the pitch rate from the wing velocity and ``--heave 0.1``
+adds seed 004's vertical displacement ``|0.1 m sin(pi t / T)|``.
 """
 
 from __future__ import annotations
@@ -20,6 +26,8 @@ from typing import Any
 
 from papilio.mechanism.flyer import (
     AERO_MODELS,
+    ELEMENTS,
+    FORCE_AXES,
     config_to_dict,
     lift_sensitivity,
     load_config,
@@ -35,6 +43,14 @@ def _handle(args: argparse.Namespace) -> int:
         cfg = replace(cfg, aero=replace(cfg.aero, model=args.aero))
     if args.wake is not None:
         cfg = replace(cfg, aero=replace(cfg.aero, wake=args.wake))
+    if args.force_axes is not None:
+        cfg = replace(cfg, aero=replace(cfg.aero, force_axes=args.force_axes))
+    if args.elements is not None:
+        cfg = replace(cfg, aero=replace(cfg.aero, elements=args.elements))
+    if args.no_pitch_rate:
+        cfg = replace(cfg, flight=replace(cfg.flight, pitch_rate_in_velocity=False))
+    if args.heave is not None:
+        cfg = replace(cfg, flight=replace(cfg.flight, heave_amplitude_m=args.heave))
     if args.cycles is not None:
         cfg = replace(cfg, run=replace(cfg.run, cycles=args.cycles))
     if args.steps_per_cycle is not None:
@@ -94,6 +110,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="aerodynamics model (overrides the case's aero.model)")
     p.add_argument("--wake", choices=("free", "rigid", "none"), default=None,
                    help="panel-method wake (overrides aero.wake)")
+    p.add_argument("--force-axes", choices=FORCE_AXES, default=None,
+                   help="quasi-steady force axes: 'wind' (CL across, CD along the relative"
+                        " wind) or seed 004's 'wing' (CL normal to the wing, CD along the"
+                        " chord); overrides aero.force_axes")
+    p.add_argument("--elements", choices=ELEMENTS, default=None,
+                   help="quasi-steady elements: 'strips' or one 'centroid' element per wing"
+                        " (overrides aero.elements)")
+    p.add_argument("--no-pitch-rate", action="store_true",
+                   help="drop the body pitch rate from the wing velocity"
+                        " (flight.pitch_rate_in_velocity = false)")
+    p.add_argument("--heave", type=float, default=None, metavar="M",
+                   help="vertical displacement amplitude h [m] of |h sin(pi t / T)|"
+                        " (seed 004: 0.1; overrides flight.heave_amplitude_m)")
     p.add_argument("--cycles", type=int, default=None,
                    help="flapping periods simulated, the last averaged (overrides run.cycles;"
                         " use 3 or more with the vlm)")

@@ -60,7 +60,7 @@ def load_results(directory: str | Path) -> Any:
     ConfigError
         If the folder or its results.nc is missing or is not a results dataset.
     """
-    import xarray as xr
+    from papilio.viz.figures import open_results
 
     run_dir = Path(directory)
     if not run_dir.is_dir():
@@ -69,8 +69,7 @@ def load_results(directory: str | Path) -> Any:
     if not results.is_file():
         raise ConfigError(f"{results}: missing (run `papilio run` into this folder first)")
     try:
-        with xr.open_dataset(results) as ds:
-            data = ds.load()
+        data = open_results(results)
     except Exception as err:  # noqa: BLE001  (any reader failure is a bad file)
         first = (str(err).splitlines() or [type(err).__name__])[0]
         raise ConfigError(f"{results}: not a readable netCDF results file ({first})") from err
@@ -115,7 +114,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("dir", metavar="DIR", help="run folder holding results.nc")
     parser.add_argument("--out", default=None, help="figure folder (default DIR/figures)")
     parser.add_argument(
-        "--vertical-axis", choices=("z", "y"), default="z",
+        "--vertical-axis", choices=("y", "z"), default="y",
         help="axis drawn upward in the 3D wing/wake view (y for laboratory-frame VTK files)",
     )
     parser.set_defaults(handler=run_plot)

@@ -21,9 +21,10 @@ gives points in row-major order (node ``(i, j)`` is point ``i (C + 1) + j``) and
 row-major order (quad ``(i, j)`` is cell ``i C + j``, corners ``(i, j), (i+1, j), (i+1, j+1),
 (i, j+1)``), so a ring-strength array ``(R, C)`` is cell data as ``strengths.ravel()``.
 
-Frames: points are written in the frame they are given in (the aerodynamics model's inertial
-frame unless a ``rotation`` is passed, e.g. :data:`papilio.dynamics.LAB_FROM_INERTIAL` for the
-laboratory frame, y up, in which seed 001 draws its figures).
+Frames: points are written in the frame they are given in: the aerodynamics model's frame
+(papilio.simulate drives it in the laboratory frame, x downstream, y up, seed 001's figures'
+frame), unless a ``rotation`` is passed (e.g. :data:`papilio.dynamics.LAB_FROM_INERTIAL` for a
+model driven in the inertial frame).
 """
 
 from __future__ import annotations
@@ -76,6 +77,7 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o644)  # mkstemp makes 0600; results are meant to be shared
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -143,7 +145,7 @@ def _attribute_block(tag: str, data: Mapping[str, ArrayLike], count: int, encodi
         if a.shape[0] != count:
             raise ValueError(f"{tag} array {name!r}: {a.shape[0]} values for {count} entries")
         components = 1 if a.ndim == 1 else int(np.prod(a.shape[1:]))
-        parts.append(data_array_xml(a.reshape(count, -1), name, encoding, components))
+        parts.append(data_array_xml(a.reshape(count, components), name, encoding, components))
     parts.append(f"</{tag}>")
     return "".join(parts)
 
@@ -585,6 +587,8 @@ class VtkSeriesWriter:
         wake_000000.vtp  ...  wake.pvd    wake rings of every wing (cell data: circulation
                                           [m^2/s], age [s], surface; point data: age [s])
         body_000000.vtp  ...  body.pvd    thorax / abdomen spheroids (cell data: surface)
+        NAME_000000.vtp  ...  NAME.pvd    point sets given to :meth:`add_points` (tracers)
+        NAME_000000.vti  ...  NAME.pvd    flow fields given to :meth:`add_flow_field`
 
     Each ``.pvd`` is rewritten (atomically) after every step, so a run that stops early still
     leaves a series ParaView can open; :meth:`close` writes them a last time.
@@ -603,7 +607,8 @@ class VtkSeriesWriter:
         Spheroids to draw when :meth:`add_step` gets body poses (e.g.
         :func:`butterfly_body_shapes`).
     encoding
-        ``"ascii"`` (default) or ``"binary"``.
+        ``"binary"`` (default: base64, about half the size of ascii and as exact) or
+        ``"ascii"``.
     """
 
     def __init__(
@@ -612,7 +617,7 @@ class VtkSeriesWriter:
         subdir: str = "vtk",
         rotation: ArrayLike | None = None,
         body_shapes: Sequence[BodyShape] = (),
-        encoding: str = "ascii",
+        encoding: str = "binary",
     ) -> None:
         _check_encoding(encoding)
         self.directory = Path(directory) / subdir if subdir else Path(directory)
@@ -621,6 +626,7 @@ class VtkSeriesWriter:
         self.body_shapes = list(body_shapes)
         self.encoding = encoding
         self._series = {name: _Series(f"{name}.pvd") for name in ("wings", "wake", "body")}
+        self._extra_counts: dict[str, int] = {}
         self._count = 0
         self._closed = False
 
@@ -668,10 +674,81 @@ class VtkSeriesWriter:
         self._write_collections()
         return written
 
-    def _add(self, series: str, index: int, time: float, text: str) -> Path:
-        name = f"{series}_{index:06d}.vtp"
+    def _add(self, series: str, index: int, time: float, text: str, ext: str = "vtp") -> Path:
+        name = f"{series}_{index:06d}.{ext}"
         path = atomic_write_text(self.directory / name, text)
+        self._series.setdefault(series, _Series(f"{series}.pvd"))
         self._series[series].entries.append(PvdEntry(float(time), name))
+        return path
+
+    def _extra_index(self, series: str) -> int:
+        if series in ("wings", "wake", "body"):
+            raise ValueError(f"series name {series!r} is reserved")
+        if self._closed:
+            raise RuntimeError("VtkSeriesWriter: the writer is closed")
+        index = self._extra_counts.get(series, 0)
+        self._extra_counts[series] = index + 1
+        return index
+
+    def add_points(
+        self,
+        series: str,
+        time: float,
+        points: ArrayLike,
+        point_data: Mapping[str, ArrayLike] | None = None,
+    ) -> Path:
+        """Write a point set (e.g. passive tracers) as one step of its own ``series.pvd``.
+
+        Parameters
+        ----------
+        series
+            Series name (file stem), e.g. ``"tracers"``.
+        time
+            Time [s] of the step.
+        points
+            (N, 3) positions [m], the model's frame (``rotation`` is applied).
+        point_data
+            Arrays of N values keyed by name (e.g. tracer ``age`` [s]).
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
+        index = self._extra_index(series)
+        pts = _rotate(np.asarray(points, dtype=float).reshape(-1, 3), self.rotation)
+        path = self._add(series, index, time, polydata_xml(
+            pts, verts=True, point_data=point_data, encoding=self.encoding
+        ))
+        self._write_collections()
+        return path
+
+    def add_flow_field(self, series: str, time: float, field: Any) -> Path:
+        """Write a :class:`papilio.analysis.flowfield.FlowField` as one step of ``series.pvd``.
+
+        The grid is written as it is (ImageData is axis-aligned, so ``rotation`` is not
+        applied: flow fields stay in the model's frame).
+
+        Parameters
+        ----------
+        series
+            Series name (file stem), e.g. ``"flow"``.
+        time
+            Time [s] of the step.
+        field
+            The flow field (velocity, disturbance, vorticity and Q-criterion are written).
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
+        index = self._extra_index(series)
+        name = f"{series}_{index:06d}.vti"
+        path = field.write_vti(self.directory / name, encoding=self.encoding)
+        self._series.setdefault(series, _Series(f"{series}.pvd"))
+        self._series[series].entries.append(PvdEntry(float(time), name))
+        self._write_collections()
         return path
 
     def _write_wings(

@@ -38,11 +38,25 @@ Body pitch
     ``|sin|``), which shows as a step in the force history.
 Flight
     Steady level flight at ``speed`` [m/s] along +x in still air (the centre of mass moves,
-    the air does not); seed 004's vertical oscillation ``|0.1 sin(pi t / T)|`` is not used
-    (it would add a 1.9 m/s vertical speed, larger than the flight speed).
+    the air does not). Seed 004's vertical displacement ``c = |h sin(pi t / T)|`` with
+    ``h = 0.1`` m is optional (``flight.heave_amplitude_m``, default 0: off): it moves the
+    centre of mass up by ``c`` with vertical speed ``h pi / T cos(pi t / T) sign(sin(pi t /
+    T))``, 1.9 m/s peak at 6 Hz (larger than the flight speed), jumping from ``-h pi / T`` to
+    ``+h pi / T`` at every ``t = k T``; its period is ``T`` and its mean speed zero.
+Aerodynamics
+    ``aero.force_axes`` and ``aero.elements`` select the quasi-steady variants of
+    :class:`papilio.aero.quasi_steady.QuasiSteadyModel`: ``"wind"``/``"strips"`` (default)
+    or seed 004's reading ``"wing"`` (CL normal to the wing plane, CD along the chord) and
+    ``"centroid"`` (one element per wing at its area centroid). They are refused with the
+    panel method.
 Outputs
     Lift = total aerodynamic force along +z_I, thrust = along +x_I, both wings, averaged over
     one flapping period.
+Divergence bound
+    A run stops with :class:`~papilio.errors.DivergenceError` naming the time as soon as the
+    aerodynamic force on either wing is non-finite or larger in magnitude than
+    ``FORCE_BOUND_WEIGHTS`` (1000) times the prototype's weight (about 202 N, four orders
+    of magnitude above the expected ~0.1-1 N): a panel-method wake blow-up, not physics.
 """
 
 from __future__ import annotations
@@ -68,6 +82,12 @@ GRAVITY = 9.81
 FLYER_MASS_KG = 20.6e-3
 #: Names accepted by :func:`make_aero_model`.
 AERO_MODELS: tuple[str, ...] = ("quasi-steady", "vlm")
+#: Quasi-steady force axes (``aero.force_axes``), see :mod:`papilio.aero.quasi_steady`.
+FORCE_AXES: tuple[str, ...] = ("wind", "wing")
+#: Quasi-steady element layouts (``aero.elements``), see :mod:`papilio.aero.quasi_steady`.
+ELEMENTS: tuple[str, ...] = ("strips", "centroid")
+#: Largest credible aerodynamic force on one wing, in prototype weights (see the module notes).
+FORCE_BOUND_WEIGHTS = 1000.0
 
 
 @dataclass(frozen=True)
@@ -100,16 +120,19 @@ class FlightConfig:
     density_kg_m3: float = 1.225
     flap_scale: float = 1.0
     pitch_rate_in_velocity: bool = True
+    heave_amplitude_m: float = 0.0
 
 
 @dataclass(frozen=True)
 class AeroConfig:
-    """Aerodynamics model choice and options."""
+    """Aerodynamics model choice and options (``force_axes``, ``elements``: quasi-steady)."""
 
     model: str = "quasi-steady"
     added_mass: bool = False
     rotational: bool = False
     wake: str = "free"
+    force_axes: str = "wind"
+    elements: str = "strips"
 
 
 @dataclass(frozen=True)
@@ -158,10 +181,27 @@ class FlyerConfig:
                 raise ConfigError(f"flight.{key} = {val!r}: must be within [-180, 180]")
         _positive("flight.density_kg_m3", f.density_kg_m3)
         _positive("flight.flap_scale", f.flap_scale)
+        if isinstance(f.heave_amplitude_m, bool) or not isinstance(
+            f.heave_amplitude_m, int | float
+        ) or not np.isfinite(f.heave_amplitude_m) or f.heave_amplitude_m < 0.0:
+            raise ConfigError(
+                f"flight.heave_amplitude_m = {f.heave_amplitude_m!r}: must be a number >= 0"
+            )
         if a.model not in AERO_MODELS:
             raise ConfigError(f"aero.model = {a.model!r}: must be one of {AERO_MODELS}")
         if a.wake not in ("free", "rigid", "none"):
             raise ConfigError(f"aero.wake = {a.wake!r}: must be 'free', 'rigid' or 'none'")
+        if a.force_axes not in FORCE_AXES:
+            raise ConfigError(
+                f"aero.force_axes = {a.force_axes!r}: must be one of {FORCE_AXES}"
+            )
+        if a.elements not in ELEMENTS:
+            raise ConfigError(f"aero.elements = {a.elements!r}: must be one of {ELEMENTS}")
+        if a.model != "quasi-steady" and (a.force_axes, a.elements) != ("wind", "strips"):
+            raise ConfigError(
+                f"aero.force_axes = {a.force_axes!r}, aero.elements = {a.elements!r}: "
+                f"quasi-steady options; aero.model = {a.model!r} needs 'wind' and 'strips'"
+            )
         _int_at_least("run.steps_per_cycle", r.steps_per_cycle, 8)
         _int_at_least("run.cycles", r.cycles, 1)
         return self
@@ -324,6 +364,8 @@ class FlyerKinematics:
         Factor on the rocker motion about its mid-stroke angle (1: the drive as built).
     pitch_rate_in_velocity
         Whether the pitch rate enters the wings' angular velocity.
+    heave_amplitude
+        ``h`` of the vertical displacement ``|h sin(pi t / T)|`` of the centre of mass [m].
     """
 
     mechanism: CrankRocker
@@ -333,6 +375,7 @@ class FlyerKinematics:
     pitch_amplitude: float
     flap_scale: float = 1.0
     pitch_rate_in_velocity: bool = True
+    heave_amplitude: float = 0.0
     _crank_phase: float = field(init=False, repr=False, default=0.0)
 
     @property
@@ -370,13 +413,23 @@ class FlyerKinematics:
             self.pitch_amplitude * w * np.cos(w * t) * np.sign(self.pitch_amplitude * s),
         )
 
+    def heave(self, t: float) -> tuple[float, float]:
+        """Height of the centre of mass [m] and its vertical speed [m/s] at ``t`` [s]."""
+        w = np.pi / self.period
+        s = np.sin(w * t)
+        return (
+            abs(self.heave_amplitude * s),
+            self.heave_amplitude * w * np.cos(w * t) * np.sign(self.heave_amplitude * s),
+        )
+
     def surfaces(self, t: float) -> list[SurfaceKinematics]:
         """Kinematics of the right and left wings at ``t`` [s] (inertial frame)."""
         phi, phi_dot = self.flap(t)
         th, th_dot = self.pitch(t)
+        z, z_dot = self.heave(t)
         r_ib = _rot_y(-th)
-        pos = np.array([self.speed * t, 0.0, 0.0])
-        vel = np.array([self.speed, 0.0, 0.0])
+        pos = np.array([self.speed * t, 0.0, z])
+        vel = np.array([self.speed, 0.0, z_dot])
         w_body = np.array([0.0, -th_dot if self.pitch_rate_in_velocity else 0.0, 0.0])
         x_b = r_ib[:, 0]
         out = []
@@ -397,6 +450,7 @@ def flyer_kinematics(cfg: FlyerConfig) -> FlyerKinematics:
         pitch_amplitude=np.radians(cfg.flight.pitch_amplitude_deg),
         flap_scale=cfg.flight.flap_scale,
         pitch_rate_in_velocity=cfg.flight.pitch_rate_in_velocity,
+        heave_amplitude=cfg.flight.heave_amplitude_m,
     )
 
 
@@ -409,21 +463,39 @@ def make_aero_model(
     rotational: bool = False,
     wake: str = "free",
     pivot_chord_fraction: float = 0.0,
+    force_axes: str = "wind",
+    elements: str = "strips",
 ) -> AerodynamicModel:
     """The aerodynamics model called ``name`` ("quasi-steady" or "vlm") on ``surfaces``.
+
+    Parameters
+    ----------
+    name
+        "quasi-steady" or "vlm".
+    surfaces
+        Lifting surfaces, geometry in their own frames [m].
+    density
+        Air density [kg/m^3].
+    freestream
+        (3,) air velocity far from the wings [m/s], inertial frame.
+    added_mass, rotational, pivot_chord_fraction, force_axes, elements
+        Quasi-steady options (see :class:`papilio.aero.quasi_steady.QuasiSteadyModel`).
+    wake
+        Panel-method wake ("free", "rigid" or "none").
 
     Raises
     ------
     ConfigError
-        For an unknown name, or "vlm" while :class:`papilio.aero.vlm.VortexLatticeModel` is
-        not available in this installation.
+        For an unknown name or option, or "vlm" while
+        :class:`papilio.aero.vlm.VortexLatticeModel` is not available in this installation.
     """
     if name == "quasi-steady":
         from papilio.aero.quasi_steady import QuasiSteadyModel
 
         return QuasiSteadyModel(
             surfaces, density, freestream, added_mass, rotational,
-            pivot_chord_fraction=pivot_chord_fraction,
+            pivot_chord_fraction=pivot_chord_fraction, force_axes=force_axes,
+            elements=elements,
         )
     if name == "vlm":
         try:
@@ -485,7 +557,9 @@ def simulate_flyer(cfg: FlyerConfig | None = None) -> FlyerResult:
     ConfigError
         For an invalid case.
     DivergenceError
-        If the model returns a non-finite force.
+        If the model returns, for either wing, a non-finite force or one larger in magnitude
+        than ``FORCE_BOUND_WEIGHTS`` (1000) prototype weights (about 202 N); the message
+        names the time [s], the wing and the force.
     """
     cfg = (cfg or FlyerConfig()).validate()
     kin = flyer_kinematics(cfg)
@@ -499,7 +573,11 @@ def simulate_flyer(cfg: FlyerConfig | None = None) -> FlyerResult:
         cfg.aero.rotational,
         cfg.aero.wake,
         cfg.wing.pivot_chord_fraction,
+        cfg.aero.force_axes,
+        cfg.aero.elements,
     )
+    weight = FLYER_MASS_KG * GRAVITY
+    bound = FORCE_BOUND_WEIGHTS * weight
     n = cfg.run.steps_per_cycle
     dt = kin.period / n
     n_total = n * cfg.run.cycles
@@ -509,12 +587,24 @@ def simulate_flyer(cfg: FlyerConfig | None = None) -> FlyerResult:
         t = k * dt
         ks = kin.surfaces(t)
         loads = model.start(t, ks) if k == 0 else model.step(t, ks)
+        cycle = min(k // n, cfg.run.cycles - 1) + 1
+        for surf, ld in zip(surfaces, loads, strict=True):
+            f_wing = np.asarray(ld.force, dtype=float)
+            if not np.all(np.isfinite(f_wing)):
+                raise DivergenceError(
+                    f"flyer ({cfg.aero.model}): non-finite aerodynamic force on "
+                    f"{surf.name} at t = {t:.6g} s (cycle {cycle})",
+                    time=t,
+                )
+            mag = float(np.linalg.norm(f_wing))
+            if mag > bound:
+                raise DivergenceError(
+                    f"flyer ({cfg.aero.model}): aerodynamic force on {surf.name} "
+                    f"|F| = {mag:.4g} N at t = {t:.6g} s (cycle {cycle}) "
+                    f"exceeds {FORCE_BOUND_WEIGHTS:g} x the weight = {bound:.4g} N",
+                    time=t,
+                )
         total = np.sum([ld.force for ld in loads], axis=0)
-        if not np.all(np.isfinite(total)):
-            raise DivergenceError(
-                f"flyer ({cfg.aero.model}): non-finite aerodynamic force at t = {t:.6g} s",
-                time=t,
-            )
         thrust[k], lift[k] = total[0], total[2]
     sl = slice(n_total - n, n_total)
     time = dt * np.arange(n_total - n, n_total)
@@ -524,7 +614,7 @@ def simulate_flyer(cfg: FlyerConfig | None = None) -> FlyerResult:
         thrust=thrust[sl],
         mean_lift=float(np.mean(lift[sl])),
         mean_thrust=float(np.mean(thrust[sl])),
-        weight=FLYER_MASS_KG * GRAVITY,
+        weight=weight,
         aero=cfg.aero.model,
     )
 

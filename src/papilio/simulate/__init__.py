@@ -13,7 +13,7 @@ from papilio.simulate.coupling import WING_BODIES, AeroCoupling, CoupledLoads
 from papilio.simulate.loop import DivergenceLimits, StepLoop, StepRecord
 from papilio.simulate.motion import PrescribedMotion, ThoraxTrajectory, seed001_default_trajectory
 from papilio.simulate.null import NullAerodynamics
-from papilio.simulate.results import build_dataset, write_dataset
+from papilio.simulate.results import build_dataset, open_results, write_dataset
 from papilio.simulate.runs import (
     FREE_COORDINATES,
     RunResult,
@@ -39,6 +39,7 @@ __all__ = [
     "StepRecord",
     "ThoraxTrajectory",
     "build_dataset",
+    "open_results",
     "run_case",
     "seed001_default_trajectory",
     "summarize",

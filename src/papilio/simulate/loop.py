@@ -49,6 +49,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from papilio.dynamics import (
+    RK4,
     AdamsBashforth2,
     Heun,
     Partition,
@@ -66,7 +67,7 @@ FloatArray = NDArray[np.float64]
 ExtraForce = Callable[[FloatArray, FloatArray], FloatArray]
 Hook = Callable[["StepLoop"], None]
 
-INTEGRATORS: tuple[str, ...] = ("ab2", "heun")
+INTEGRATORS: tuple[str, ...] = ("ab2", "heun", "rk4")
 
 
 @dataclass(frozen=True)
@@ -139,7 +140,9 @@ class StepLoop:
     extra_forces
         Known generalized forces ``f(q, qd) -> (n,)`` added to the aerodynamic one.
     integrator
-        ``"ab2"`` (seed 001, default) or ``"heun"``.
+        ``"ab2"`` (seed 001, default), ``"heun"`` or ``"rk4"``. The aerodynamic loads are
+        held over a step whatever the integrator, so with aerodynamics ``"rk4"`` is a
+        reference for the multibody part only (used by the conservation tests, no loads).
     limits
         Divergence limits.
     record_every
@@ -181,7 +184,8 @@ class StepLoop:
         self.added_mass = added_mass
         self._ma: FloatArray | None = None  # M_a at the step start
         self._qdd_ref: FloatArray | None = None  # qdd* of the stabilization
-        self._stepper = (AdamsBashforth2 if integrator == "ab2" else Heun)(self._acceleration)
+        steppers = {"ab2": AdamsBashforth2, "heun": Heun, "rk4": RK4}
+        self._stepper = steppers[integrator](self._acceleration)
         self.records: list[StepRecord] = []
         self._hooks: list[tuple[int, Hook]] = []
         self.t = math.nan

@@ -193,10 +193,37 @@ def _attr(value: Any) -> Any:
     return value
 
 
-def write_dataset(dataset: xr.Dataset, path: str) -> None:
-    """Write ``dataset`` to ``path`` (netCDF4 via h5netcdf) through a temporary file.
+_SCIPY_MODE_ATTR = "mode_"
 
-    The file appears only complete: it is written next to ``path`` and renamed over it.
+
+def open_results(path: str) -> xr.Dataset:
+    """Open a ``results.nc`` (either engine) with the schema's attributes restored."""
+    ds = xr.open_dataset(path)
+    if _SCIPY_MODE_ATTR in ds.attrs and "mode" not in ds.attrs:
+        ds.attrs["mode"] = ds.attrs.pop(_SCIPY_MODE_ATTR)
+    return ds
+
+
+def netcdf_engine() -> str:
+    """``"h5netcdf"`` (netCDF4/HDF5, the contract) when its HDF5 backend imports, else
+    ``"scipy"`` (netCDF3 64-bit; same variables, readable by ``xarray.open_dataset``).
+
+    The fallback exists because the environment's h5netcdf has no h5py backend installed
+    (requested from the lead, ``.notes/requests.md``).
+    """
+    try:
+        import h5netcdf  # noqa: F401
+        import h5py  # noqa: F401
+    except ImportError:
+        return "scipy"
+    return "h5netcdf"
+
+
+def write_dataset(dataset: xr.Dataset, path: str) -> str:
+    """Write ``dataset`` to ``path`` through a temporary file; returns the engine used.
+
+    netCDF4 via h5netcdf (falls back to netCDF3 via scipy, see :func:`netcdf_engine`). The
+    file appears only complete: it is written next to ``path`` and renamed over it.
     """
     import os
     import tempfile
@@ -205,9 +232,17 @@ def write_dataset(dataset: xr.Dataset, path: str) -> None:
     fd, tmp = tempfile.mkstemp(prefix=".results-", suffix=".nc.tmp", dir=folder)
     os.close(fd)
     try:
-        dataset.to_netcdf(tmp, engine="h5netcdf")
+        engine = netcdf_engine()
+        if engine == "scipy" and "mode" in dataset.attrs:
+            # scipy's netcdf_file keeps its open mode in a `mode` attribute that a global
+            # attribute of that name overwrites; open_results() restores it
+            dataset = dataset.copy()
+            dataset.attrs[_SCIPY_MODE_ATTR] = dataset.attrs.pop("mode")
+        dataset.to_netcdf(tmp, engine=engine)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+    return engine

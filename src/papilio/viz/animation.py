@@ -2,10 +2,10 @@
 
 Record :class:`papilio.viz.scene.Snapshot` s while a simulation runs (a
 :class:`papilio.viz.scene.SnapshotRecorder`, or :func:`record_snapshots` for a model driven by a
-kinematics function), then :func:`write_animation` renders every snapshot with matplotlib's Agg
-backend on fixed axes and encodes the frames. MP4 needs the ffmpeg binary that imageio-ffmpeg
-ships; if it cannot be used, the animation is written as a GIF (Pillow) next to the requested
-path instead, and the returned path says which.
+kinematics function), then :func:`write_animation` renders every snapshot on a matplotlib Agg
+canvas (no pyplot, no display) on fixed axes and encodes the frames. MP4 needs the ffmpeg
+binary that imageio-ffmpeg ships; if it cannot be used, the animation is written as a GIF
+(Pillow) next to the requested path instead, and the returned path says which.
 """
 
 from __future__ import annotations
@@ -16,16 +16,13 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from numpy.typing import ArrayLike, NDArray
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from numpy.typing import ArrayLike, NDArray  # noqa: E402
-
-from papilio.io.vtk import BodyShape  # noqa: E402
-from papilio.viz.scene import Snapshot, SnapshotRecorder, draw_snapshot  # noqa: E402
+from papilio.io.vtk import BodyShape
+from papilio.viz.scene import Snapshot, SnapshotRecorder, draw_snapshot
 
 __all__ = ["Snapshot", "SnapshotRecorder", "record_snapshots", "render_frames",
            "write_animation"]
@@ -43,6 +40,7 @@ def record_snapshots(
     body_poses: Callable[[float], Any] | None = None,
     body_shapes: Sequence[BodyShape] = (),
     rotation: ArrayLike | None = None,
+    tracers: Any | None = None,
 ) -> list[Snapshot]:
     """Drive a vortex-lattice model through ``times`` and record snapshots.
 
@@ -63,6 +61,9 @@ def record_snapshots(
         The spheroids (e.g. :func:`papilio.io.vtk.butterfly_body_shapes`).
     rotation
         Optional (3, 3) matrix applied to every point (e.g. inertial -> laboratory).
+    tracers
+        Optional :class:`papilio.analysis.flowfield.TracerLine` (its ``start_time`` =
+        ``times[0]``), advanced with the model (running RK2) and drawn in every snapshot.
 
     Returns
     -------
@@ -71,11 +72,20 @@ def record_snapshots(
     """
     t = np.asarray(times, dtype=float)
     recorder = SnapshotRecorder(every=every, body_shapes=body_shapes, rotation=rotation)
+
+    def record(time: float) -> None:
+        poses = body_poses(time) if body_poses else None
+        recorder.record(model, time, poses, None if tracers is None else tracers.positions)
+
     model.start(float(t[0]), kinematics(float(t[0])))
-    recorder.record(model, float(t[0]), body_poses(float(t[0])) if body_poses else None)
-    for tn in t[1:]:
+    if tracers is not None:
+        tracers.sample(model)
+    record(float(t[0]))
+    for prev, tn in zip(t[:-1], t[1:], strict=True):
         model.step(float(tn), kinematics(float(tn)))
-        recorder.record(model, float(tn), body_poses(float(tn)) if body_poses else None)
+        if tracers is not None:
+            tracers.advance(model, float(tn - prev))
+        record(float(tn))
     return recorder.snapshots
 
 
@@ -83,6 +93,8 @@ def _common_bounds(snapshots: Sequence[Snapshot], show_wake: bool) -> tuple[NDAr
     lows, highs = [], []
     for s in snapshots:
         grids = [*s.wings, *s.bodies, *(s.wakes if show_wake else ())]
+        if s.tracers is not None:
+            grids.append(s.tracers)
         for g in grids:
             p = np.asarray(g, dtype=float).reshape(-1, 3)
             if p.size:
@@ -96,7 +108,7 @@ def _common_bounds(snapshots: Sequence[Snapshot], show_wake: bool) -> tuple[NDAr
 def render_frames(
     snapshots: Sequence[Snapshot],
     view: str | tuple[float, float] = "perspective",
-    vertical_axis: str = "z",
+    vertical_axis: str = "y",
     show_wake: bool = True,
     bounds: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> list[NDArray[np.uint8]]:
@@ -109,7 +121,7 @@ def render_frames(
     view
         A named view (:data:`papilio.viz.scene.VIEWS`) or (elevation, azimuth) [deg].
     vertical_axis
-        The data axis drawn upward (``"z"``, or ``"y"`` for laboratory coordinates).
+        The data axis drawn upward (``"y"``, default, for laboratory coordinates, or ``"z"``).
     show_wake
         Draw the wakes.
     bounds
@@ -129,18 +141,16 @@ def render_frames(
         default=1.0,
     )
     frames = []
-    fig = plt.figure(figsize=FRAME_SIZE, dpi=FRAME_DPI)
-    try:
-        for snap in snapshots:
-            fig.clear()
-            ax = fig.add_subplot(projection="3d")
-            draw_snapshot(ax, snap, view=view, vertical_axis=vertical_axis, bounds=(lo, hi),
-                          show_wake=show_wake, wake_color_limit=lim)
-            ax.set_title(f"t = {snap.time:.4f} s")
-            fig.canvas.draw()
-            frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
-    finally:
-        plt.close(fig)
+    fig = Figure(figsize=FRAME_SIZE, dpi=FRAME_DPI)
+    canvas = FigureCanvasAgg(fig)  # headless, outside pyplot
+    for snap in snapshots:
+        fig.clear()
+        ax = fig.add_subplot(projection="3d")
+        draw_snapshot(ax, snap, view=view, vertical_axis=vertical_axis, bounds=(lo, hi),
+                      show_wake=show_wake, wake_color_limit=lim)
+        ax.set_title(f"t = {snap.time:.4f} s")
+        canvas.draw()
+        frames.append(np.asarray(canvas.buffer_rgba())[..., :3].copy())
     return frames
 
 
@@ -167,7 +177,7 @@ def write_animation(
     path: str | os.PathLike[str],
     fps: float = 20.0,
     view: str | tuple[float, float] = "perspective",
-    vertical_axis: str = "z",
+    vertical_axis: str = "y",
     show_wake: bool = True,
 ) -> Path:
     """Render snapshots and write an MP4 (or GIF) animation, atomically.
@@ -184,7 +194,7 @@ def write_animation(
     view
         A named view or (elevation, azimuth) [deg].
     vertical_axis
-        The data axis drawn upward (``"z"`` or ``"y"``).
+        The data axis drawn upward (``"y"``, default: laboratory frame, or ``"z"``).
     show_wake
         Draw the wakes.
 

@@ -1,4 +1,4 @@
-"""The seeds' figures from a results dataset (PNG, matplotlib's headless Agg backend).
+"""The seeds' figures from a results dataset (PNG, drawn headless on matplotlib Agg canvases).
 
 Every function reads only the variables of the results schema (``.notes/results_schema.md``:
 time series over ``time``, SI units and radians; angles are drawn in degrees) and writes one
@@ -31,15 +31,12 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from numpy.typing import ArrayLike, NDArray
 
-matplotlib.use("Agg")  # headless; must precede pyplot
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from numpy.typing import ArrayLike, NDArray  # noqa: E402
-
-from papilio.viz.scene import Snapshot, draw_snapshot  # noqa: E402
+from papilio.viz.scene import Snapshot, draw_snapshot
 
 FloatArray = NDArray[np.float64]
 
@@ -93,8 +90,16 @@ def _coordinate(ds: Any, var: str, name: str) -> FloatArray:
     raise MissingData(f"{var} has no coordinate dimension")
 
 
+def _figure() -> Figure:
+    """A figure on its own Agg canvas: headless, and pyplot's global state is never touched."""
+    fig = Figure(figsize=FIGSIZE, dpi=DPI)
+    FigureCanvasAgg(fig)
+    return fig
+
+
 def _new_figure(rows: int = 1, sharex: bool = True) -> tuple[Any, Any]:
-    fig, axes = plt.subplots(rows, 1, figsize=FIGSIZE, dpi=DPI, sharex=sharex, squeeze=False)
+    fig = _figure()
+    axes = fig.subplots(rows, 1, sharex=sharex, squeeze=False)
     return fig, axes[:, 0]
 
 
@@ -107,15 +112,42 @@ def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
         fig.savefig(tmp, dpi=DPI, format="png")
         os.replace(tmp, path)
     finally:
-        plt.close(fig)
         if tmp.exists():
             tmp.unlink()
     return path
 
 
+def _mode(ds: Any) -> str | None:
+    """The run mode; netCDF3 files written by papilio.simulate store it as ``mode_``."""
+    mode = ds.attrs.get("mode", ds.attrs.get("mode_"))
+    return None if mode is None else str(mode)
+
+
+def open_results(path: str | os.PathLike[str]) -> Any:
+    """Open a ``results.nc`` into memory (either netCDF engine), schema attributes restored.
+
+    Parameters
+    ----------
+    path
+        The file.
+
+    Returns
+    -------
+    xarray.Dataset
+        The loaded dataset (the file is closed).
+    """
+    import xarray as xr
+
+    with xr.open_dataset(path) as ds:
+        data = ds.load()
+    if "mode" not in data.attrs and "mode_" in data.attrs:
+        data.attrs["mode"] = data.attrs.pop("mode_")
+    return data
+
+
 def _title(ds: Any, what: str) -> str:
     case = ds.attrs.get("case")
-    mode = ds.attrs.get("mode")
+    mode = _mode(ds)
     bits = [b for b in (case, mode) if b]
     return f"{what} ({', '.join(bits)})" if bits else what
 
@@ -151,11 +183,19 @@ def plot_joint_angles(ds: Any, path: str | os.PathLike[str]) -> Path:
     return _save(fig, path)
 
 
-def plot_aero_loads(ds: Any, path: str | os.PathLike[str]) -> Path:
+def plot_aero_loads(
+    ds: Any,
+    path: str | os.PathLike[str],
+    reference: Any | None = None,
+    reference_label: str = "reference",
+) -> Path:
     """Aerodynamic lift and drag [N] (left axis) and pitching moment [N m] (right axis).
 
     Lift is the aerodynamic force component up (+y, lab), drag downstream (+x), the pitching
-    moment is about the thorax centre of mass about +z (nose up positive), as in the schema.
+    moment is about the thorax centre of mass, nose up positive, as papilio.simulate writes
+    them.
+    Seed 001 Figs. 7, 14, 16 draw them this way; seed 000 Fig. 5 compares two aerodynamic
+    models with the experiment: pass the other run as ``reference`` (drawn dotted).
 
     Parameters
     ----------
@@ -163,6 +203,10 @@ def plot_aero_loads(ds: Any, path: str | os.PathLike[str]) -> Path:
         Results dataset with ``lift``, ``drag``, ``pitching_moment``.
     path
         Output PNG.
+    reference
+        Optional second dataset with the same variables (another model, measurements).
+    reference_label
+        Its legend label.
 
     Returns
     -------
@@ -170,22 +214,28 @@ def plot_aero_loads(ds: Any, path: str | os.PathLike[str]) -> Path:
         The PNG.
     """
     _require(ds, "lift", "drag", "pitching_moment")
-    x, xlabel = _phase(ds)
+    if reference is not None:
+        _require(reference, "lift", "drag", "pitching_moment")
     fig, (ax,) = _new_figure()
-    ax.plot(x, ds["lift"].values, color="C0", label="lift L")
-    ax.plot(x, ds["drag"].values, color="C1", label="drag D")
-    ax.axhline(0.0, color="0.7", lw=0.6)
+    ax2 = ax.twinx()
+    runs = [(ds, "-", "")]
+    if reference is not None:
+        runs.append((reference, ":", f" ({reference_label})"))
+    for data, style, suffix in runs:
+        x, xlabel = _phase(data)
+        ax.plot(x, data["lift"].values, color="C0", ls=style, label=f"lift L{suffix}")
+        ax.plot(x, data["drag"].values, color="C1", ls=style, label=f"drag D{suffix}")
+        ax2.plot(x, data["pitching_moment"].values, color="C2", ls="--" if style == "-" else ":",
+                 label=f"pitching moment M{suffix}")
+    ax.axhline(0.0, color="0.7", lw=0.6, label="_zero")
     weight = ds.attrs.get("weight_N")
     if weight is not None:
-        ax.axhline(float(weight), color="C0", ls=":", lw=0.8, label="weight mg")
+        ax.axhline(float(weight), color="0.4", ls="-.", lw=0.8, label="weight mg")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("force [N]")
-    ax2 = ax.twinx()
-    ax2.plot(x, ds["pitching_moment"].values, color="C2", ls="--", label="pitching moment M")
-    ax2.set_ylabel("pitching moment [N m]")
-    lines = ax.get_lines() + ax2.get_lines()
-    ax.legend([ln for ln in lines if not ln.get_label().startswith("_")],
-              [ln.get_label() for ln in lines if not ln.get_label().startswith("_")], loc="best")
+    ax2.set_ylabel("pitching moment [N m] (nose up +)")
+    lines = [ln for ln in ax.get_lines() + ax2.get_lines() if not ln.get_label().startswith("_")]
+    ax.legend(lines, [ln.get_label() for ln in lines], loc="best", fontsize="small")
     ax.set_title(_title(ds, "Aerodynamic forces and pitching moment"))
     return _save(fig, path)
 
@@ -231,8 +281,16 @@ def plot_sensor_loads(ds: Any, path: str | os.PathLike[str]) -> Path:
     return _save(fig, path)
 
 
-def plot_thorax_coordinates(ds: Any, path: str | os.PathLike[str]) -> Path:
+def plot_thorax_coordinates(
+    ds: Any,
+    path: str | os.PathLike[str],
+    reference: Any | None = None,
+    reference_label: str = "reference",
+) -> Path:
     """Thorax position x_t, y_t [mm] about their means and pitch theta_t [deg] (right axis).
+
+    Seed 001 Figs. 3, 15, 17; seed 000 Fig. 13 compares flights with and without feedback
+    control: pass the other run as ``reference`` (drawn dotted; its means are its own).
 
     Parameters
     ----------
@@ -240,6 +298,10 @@ def plot_thorax_coordinates(ds: Any, path: str | os.PathLike[str]) -> Path:
         Results dataset with ``q`` (time, coordinate): x_t, y_t (lab) and phi_t2 = theta_t.
     path
         Output PNG.
+    reference
+        Optional second dataset with ``q``.
+    reference_label
+        Its legend label.
 
     Returns
     -------
@@ -247,21 +309,30 @@ def plot_thorax_coordinates(ds: Any, path: str | os.PathLike[str]) -> Path:
         The PNG.
     """
     _require(ds, "q")
-    x, xlabel = _phase(ds)
-    xt = _coordinate(ds, "q", "x_t")
-    yt = _coordinate(ds, "q", "y_t")
-    pitch = _coordinate(ds, "q", "phi_t2")
+    if reference is not None:
+        _require(reference, "q")
     fig, (ax,) = _new_figure()
-    ax.plot(x, 1e3 * (xt - xt.mean()), color="C0", label=r"$x_t - \bar{x}_t$")
-    ax.plot(x, 1e3 * (yt - yt.mean()), color="C1", label=r"$y_t - \bar{y}_t$")
-    ax.axhline(0.0, color="0.7", lw=0.6)
+    ax2 = ax.twinx()
+    runs = [(ds, "-", "")]
+    if reference is not None:
+        runs.append((reference, ":", f" ({reference_label})"))
+    for data, style, suffix in runs:
+        x, xlabel = _phase(data)
+        xt = _coordinate(data, "q", "x_t")
+        yt = _coordinate(data, "q", "y_t")
+        pitch = _coordinate(data, "q", "phi_t2")
+        ax.plot(x, 1e3 * (xt - xt.mean()), color="C0", ls=style,
+                label=r"$x_t - \bar{x}_t$" + suffix)
+        ax.plot(x, 1e3 * (yt - yt.mean()), color="C1", ls=style,
+                label=r"$y_t - \bar{y}_t$" + suffix)
+        ax2.plot(x, np.degrees(pitch), color="C3", ls="--" if style == "-" else ":",
+                 label=r"$\theta_t$" + suffix)
+    ax.axhline(0.0, color="0.7", lw=0.6, label="_zero")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("thorax position [mm]")
-    ax2 = ax.twinx()
-    ax2.plot(x, np.degrees(pitch), color="C3", ls="--", label=r"$\theta_t$")
     ax2.set_ylabel(r"pitch $\theta_t$ [deg]")
-    lines = ax.get_lines()[:2] + ax2.get_lines()
-    ax.legend(lines, [ln.get_label() for ln in lines], loc="best")
+    lines = [ln for ln in ax.get_lines() + ax2.get_lines() if not ln.get_label().startswith("_")]
+    ax.legend(lines, [ln.get_label() for ln in lines], loc="best", fontsize="small")
     ax.set_title(_title(ds, "Thorax coordinates"))
     return _save(fig, path)
 
@@ -373,7 +444,7 @@ def plot_wings_and_wake(
     snapshot: Snapshot,
     path: str | os.PathLike[str],
     views: Sequence[str | tuple[float, float]] = ("perspective", "side", "front"),
-    vertical_axis: str = "z",
+    vertical_axis: str = "y",
 ) -> Path:
     """3D views of wings, body and wake at one instant (seed 002 Fig. 5).
 
@@ -387,7 +458,7 @@ def plot_wings_and_wake(
         One to four named views (:data:`papilio.viz.scene.VIEWS`) or (elevation, azimuth)
         pairs [deg], drawn side by side.
     vertical_axis
-        The data axis drawn upward: ``"z"`` or ``"y"`` (laboratory frame).
+        The data axis drawn upward: ``"y"`` (default: laboratory frame) or ``"z"``.
 
     Returns
     -------
@@ -397,14 +468,20 @@ def plot_wings_and_wake(
     n = len(views)
     if not 1 <= n <= 4:
         raise ValueError(f"views: 1 to 4 needed, got {n}")
-    fig = plt.figure(figsize=FIGSIZE, dpi=DPI)
-    cols = 2 if n > 1 else 1
-    rows = (n + 1) // 2
-    for k, view in enumerate(views):
-        ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
-        draw_snapshot(ax, snapshot, view=view, vertical_axis=vertical_axis)
+    fig = _figure()
+    top = 0.93
+    rects = {
+        1: [(0.0, 0.0, 1.0, top)],
+        2: [(0.0, 0.0, 0.5, top), (0.5, 0.0, 0.5, top)],
+        3: [(0.0, 0.45, 1.0, top - 0.45), (0.0, 0.0, 0.5, 0.47), (0.5, 0.0, 0.5, 0.47)],
+        4: [(0.0, 0.465, 0.5, 0.465), (0.5, 0.465, 0.5, 0.465), (0.0, 0.0, 0.5, 0.465),
+            (0.5, 0.0, 0.5, 0.465)],
+    }[n]
+    for view, rect in zip(views, rects, strict=True):
+        ax = fig.add_axes(rect, projection="3d")
+        draw_snapshot(ax, snapshot, view=view, vertical_axis=vertical_axis, zoom=1.15)
         ax.set_title(view if isinstance(view, str) else f"elev {view[0]}, azim {view[1]}",
-                     fontsize="small")
+                     fontsize="small", y=0.92)
     fig.suptitle(f"Wings and wake, t = {snapshot.time:.4g} s")
     return _save(fig, path)
 
@@ -416,6 +493,7 @@ def plot_velocity_plane(
     show_q: bool = True,
     rotation: ArrayLike | None = None,
     axes: tuple[int, int] | None = None,
+    stack: bool = False,
 ) -> Path:
     """Velocity arrows on a plane of a flow field (seed 000 Fig. 7), over a Q-criterion map.
 
@@ -436,6 +514,10 @@ def plot_velocity_plane(
     axes
         The two (turned-frame) axes drawn horizontally and vertically; default the two axes
         along which the grid extends.
+    stack
+        Draw the arrows of every slice along the thinnest axis projected on one plane (seed
+        000 Fig. 7 draws the arrows of a 0.12 m deep box at once); the Q map stays the
+        middle slice's.
 
     Returns
     -------
@@ -447,15 +529,18 @@ def plot_velocity_plane(
     normal = int(np.argmin(shape))
     take = [slice(None)] * 3
     take[normal] = slice(int(shape[normal]) // 2, int(shape[normal]) // 2 + 1)
-    pts = grid.points()[tuple(take)].reshape(-1, 3)
+    arrows = tuple([slice(None)] * 3) if stack else tuple(take)
+    all_pts = grid.points()
+    pts = all_pts[tuple(take)].reshape(-1, 3)
     vel = np.asarray(field.velocity, dtype=float)
     if relative:
         vel = vel - np.asarray(field.freestream, dtype=float)
-    vel = vel[tuple(take)].reshape(-1, 3)
+    arrow_pts = all_pts[arrows].reshape(-1, 3)
+    vel = vel[arrows].reshape(-1, 3)
     q = field.q_criterion()[tuple(take)].reshape(-1) if show_q else None
     rot = None if rotation is None else np.asarray(rotation, dtype=float)
     if rot is not None:
-        pts, vel = pts @ rot.T, vel @ rot.T
+        pts, arrow_pts, vel = pts @ rot.T, arrow_pts @ rot.T, vel @ rot.T
     if axes is None:
         extent = np.ptp(pts, axis=0)
         order = np.argsort(extent)[::-1]
@@ -464,13 +549,13 @@ def plot_velocity_plane(
     in_plane = [k for k in range(3) if k != normal]
     n1, n2 = (int(shape[in_plane[0]]), int(shape[in_plane[1]]))
     fig, (ax,) = _new_figure()
-    if q is not None and n1 > 1 and n2 > 1:
+    if q is not None and n1 > 1 and n2 > 1 and np.ptp(pts[:, a]) > 0 and np.ptp(pts[:, b]) > 0:
         lim = float(np.max(np.abs(q))) or 1.0
         sc = ax.tripcolor(pts[:, a], pts[:, b], q, cmap="RdBu_r", vmin=-lim, vmax=lim,
                           shading="gouraud")
         fig.colorbar(sc, ax=ax, label=r"Q [s$^{-2}$]")
-    ax.quiver(pts[:, a], pts[:, b], vel[:, a], vel[:, b], angles="xy", pivot="tail",
-              width=0.002)
+    ax.quiver(arrow_pts[:, a], arrow_pts[:, b], vel[:, a], vel[:, b], angles="xy",
+              pivot="tail", width=0.002)
     names = "xyz"
     ax.set_xlabel(f"{names[a]} [m]")
     ax.set_ylabel(f"{names[b]} [m]")
@@ -551,7 +636,7 @@ def plot_all(
     dataset: Any,
     out_dir: str | os.PathLike[str],
     snapshot: Snapshot | None = None,
-    vertical_axis: str = "z",
+    vertical_axis: str = "y",
 ) -> list[Path]:
     """Make every figure the dataset supports; skip those it lacks the variables for.
 
@@ -569,22 +654,17 @@ def plot_all(
     snapshot
         Optional geometry for :func:`plot_wings_and_wake` (``wings_and_wake.png``).
     vertical_axis
-        Up axis of the snapshot's coordinates (``"z"`` or ``"y"``).
+        Up axis of the snapshot's coordinates (``"y"``, default: laboratory frame, or ``"z"``).
 
     Returns
     -------
     list of Path
         The PNGs written, in :data:`DATASET_FIGURES` order.
     """
-    import xarray as xr
-
-    if isinstance(dataset, str | os.PathLike):
-        with xr.open_dataset(dataset) as ds:
-            return plot_all(ds.load(), out_dir, snapshot, vertical_axis)
-    ds = dataset
+    ds = open_results(dataset) if isinstance(dataset, str | os.PathLike) else dataset
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    mode = ds.attrs.get("mode")
+    mode = _mode(ds)
     written = []
     for stem, func, modes in DATASET_FIGURES:
         if modes is not None and mode is not None and mode not in modes:

@@ -5,10 +5,11 @@ run can record a few hundred of them cheaply and draw figures or animations afte
 them from a running :class:`papilio.aero.vlm.VortexLatticeModel` with
 :func:`snapshot_from_model` or a :class:`SnapshotRecorder`.
 
-Frames: a snapshot holds coordinates in the frame they were recorded in (the aerodynamics
-model's inertial frame, or that frame turned by the recorder's ``rotation``: pass
-:data:`papilio.dynamics.LAB_FROM_INERTIAL` to get laboratory coordinates, x downstream and
-y up, and draw with ``vertical_axis="y"``).
+Frames: a snapshot holds coordinates in the frame they were recorded in: the aerodynamics
+model's own frame (papilio.simulate drives it in the laboratory frame, x downstream, y up, so
+the drawing's default ``vertical_axis="y"`` fits), or that frame turned by the recorder's
+``rotation`` (e.g. :data:`papilio.dynamics.LAB_FROM_INERTIAL` for a model driven in the
+inertial frame).
 """
 
 from __future__ import annotations
@@ -219,10 +220,11 @@ def draw_snapshot(
     ax: Any,
     snapshot: Snapshot,
     view: str | tuple[float, float] = "perspective",
-    vertical_axis: str = "z",
+    vertical_axis: str = "y",
     bounds: tuple[FloatArray, FloatArray] | None = None,
     show_wake: bool = True,
     wake_color_limit: float | None = None,
+    zoom: float = 1.0,
 ) -> None:
     """Draw wings (grey), body (tan), wakes (coloured by ring circulation) and tracers (dots).
 
@@ -236,13 +238,16 @@ def draw_snapshot(
         A name in :data:`VIEWS` or an (elevation, azimuth) pair [deg]; named views other
         than "perspective" use an orthographic projection.
     vertical_axis
-        The data axis drawn upward: ``"z"`` (z up) or ``"y"`` (laboratory frame, y up).
+        The data axis drawn upward: ``"y"`` (default: laboratory frame, y up, in which
+        papilio.simulate drives the aerodynamics) or ``"z"`` (z up).
     bounds
         Fixed (lower, upper) data limits [m] (animations); default the snapshot's own.
     show_wake
         Draw the wakes.
     wake_color_limit
         Circulation [m^2/s] at the ends of the colour scale (default: the largest magnitude).
+    zoom
+        Scale of the drawn box in its axes (matplotlib ``set_box_aspect(zoom=...)``).
     """
     from matplotlib import colormaps
     from matplotlib.colors import Normalize
@@ -289,15 +294,28 @@ def draw_snapshot(
     ax.set_xlim(lo_d[0] - pad[0], hi_d[0] + pad[0])
     ax.set_ylim(lo_d[1] - pad[1], hi_d[1] + pad[1])
     ax.set_zlim(lo_d[2] - pad[2], hi_d[2] + pad[2])
-    ax.set_box_aspect(tuple(span + 2 * pad))
+    aspect = span + 2 * pad
+    ortho = isinstance(view, str) and view != "perspective"
+    if ortho:  # the depth axis is not seen: keep it from shrinking the visible face
+        k = {"side": 1, "front": 0, "top": 2}[view]
+        aspect[k] = min(aspect[k], max(np.delete(aspect, k)))
+    ax.set_box_aspect(tuple(aspect), zoom=zoom)
+    from matplotlib.ticker import MaxNLocator
+
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(4))
     names = {"z": ("x [m]", "y [m]", "z [m]"), "y": ("x [m]", "-z [m]", "y [m]")}[vertical_axis]
     ax.set_xlabel(names[0])
     ax.set_ylabel(names[1])
     ax.set_zlabel(names[2])
     elev, azim = VIEWS[view] if isinstance(view, str) else view
     ax.view_init(elev=elev, azim=azim)
-    if isinstance(view, str) and view != "perspective":
+    if ortho:
         ax.set_proj_type("ortho")  # side / front / top: true projections (seed 002 Fig. 5)
+        # the axis along the line of sight has no extent on the picture: no ticks, no label
+        depth = {"side": ax.yaxis, "front": ax.xaxis, "top": ax.zaxis}[view]
+        depth.set_ticks([])
+        depth.set_label_text("")
 
 
 # ---------------------------------------------------------------------------------- from files

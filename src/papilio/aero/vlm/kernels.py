@@ -25,8 +25,8 @@ from numpy.typing import NDArray
 FloatArray = NDArray[np.float64]
 
 _INV_4PI = 1.0 / (4.0 * np.pi)
-# Squared length below which an endpoint distance is treated as zero (m^2): keeps the
-# kernel finite when a target sits exactly on a segment's end node (wake nodes do).
+# Added to the kernel's denominator (m^6): a target on a segment's end node (wake nodes are),
+# or a zero-length segment (a planform closed to a point at the tip), then gives 0, not 0/0.
 _TINY = 1e-300
 # Targets per chunk in lattice_velocities: a chunk's row buffers (2 x 4 x columns x chunk
 # doubles) stay in the L1/L2 cache for the lattices papilio meets (tens of columns).
@@ -85,12 +85,12 @@ def segment_velocities(
             l0_sq = r0x * r0x + r0y * r0y + r0z * r0z
             # One division per interaction: r0.(r1/|r1| - r2/|r2|) over the core-regularized
             # |r1 x r2|^2, with both distances brought onto a common denominator.
-            n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z + _TINY)
-            n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + _TINY)
+            n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+            n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
             dot = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (
                 r0x * r2x + r0y * r2y + r0z * r2z
             ) * n1
-            k = strengths[n] * dot / ((cross_sq + core_radius_sq * l0_sq + _TINY) * n1 * n2)
+            k = strengths[n] * dot / ((cross_sq + core_radius_sq * l0_sq) * n1 * n2 + _TINY)
             u += k * cx
             v += k * cy
             w += k * cz
@@ -152,7 +152,7 @@ def ring_normal_influence(
                 cur[0, j] = rx
                 cur[1, j] = ry
                 cur[2, j] = rz
-                cur[3, j] = np.sqrt(rx * rx + ry * ry + rz * rz + _TINY)
+                cur[3, j] = np.sqrt(rx * rx + ry * ry + rz * rz)
             core_sq = row_core_radius_sq[i]
             span_cur = span[i % 2]
             for j in range(n_cols):
@@ -243,7 +243,7 @@ def lattice_velocities(
                     cur[0, j, k] = rx
                     cur[1, j, k] = ry
                     cur[2, j, k] = rz
-                    cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz + _TINY)
+                    cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz)
             core_sq = row_core_radius_sq[i]
             for j in range(n_cols - 1):  # spanwise segments of row i: (i, j) -> (i, j + 1)
                 _accumulate_segment(cur[:, j], cur[:, j + 1], span_strengths[i, j], core_sq, acc)
@@ -286,7 +286,7 @@ def _accumulate_segment(
         cross_sq = cx * cx + cy * cy + cz * cz
         l0_sq = r0x * r0x + r0y * r0y + r0z * r0z
         dot = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (r0x * r2x + r0y * r2y + r0z * r2z) * n1
-        kk = strength * dot / ((cross_sq + core_radius_sq * l0_sq + _TINY) * n1 * n2)
+        kk = strength * dot / ((cross_sq + core_radius_sq * l0_sq) * n1 * n2 + _TINY)
         acc[0, k] += kk * cx
         acc[1, k] += kk * cy
         acc[2, k] += kk * cz
@@ -308,5 +308,5 @@ def _segment_from_distances(
     cross_sq = cx * cx + cy * cy + cz * cz
     l0_sq = r0x * r0x + r0y * r0y + r0z * r0z
     dot = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (r0x * r2x + r0y * r2y + r0z * r2z) * n1
-    k = strength * dot / ((cross_sq + core_radius_sq * l0_sq + _TINY) * n1 * n2)
+    k = strength * dot / ((cross_sq + core_radius_sq * l0_sq) * n1 * n2 + _TINY)
     return k * cx, k * cy, k * cz

@@ -7,10 +7,13 @@ reference; the choices below are papilio's.
 
 Time step ``t_{n-1} -> t_n``
 ----------------------------
-1. Wake nodes move with the velocity found at ``t_{n-1}`` (forward Euler): the local flow
-   velocity (free stream plus the velocity induced by all surfaces and wakes) for
-   ``wake="free"`` (roll-up), the free stream alone for ``wake="rigid"``. Rows older than
-   ``max_wake_age`` are dropped.
+1. Wake nodes move with the local flow velocity (free stream plus the velocity induced by all
+   surfaces and wakes) for ``wake="free"`` (roll-up), with the free stream alone for
+   ``wake="rigid"``: second-order Adams-Bashforth on the velocities found at ``t_{n-1}`` and
+   ``t_{n-2}`` (variable-step form; forward Euler for the row that has only one). Forward
+   Euler alone amplifies every rotating motion by ``1 + (omega dt)^2 / 2`` per step, which
+   turned round-off asymmetry of a symmetric flapping butterfly into a side force of 1e-3 of
+   the lift within three flaps. Rows older than ``max_wake_age`` are dropped.
 2. The surfaces take their poses at ``t_n`` and a new node row is shed on each trailing edge.
    The node row that left the trailing edge at ``t_{n-1}`` is placed a quarter of the way
    from the trailing edge to where the flow carried it (``shed_fraction = 0.25``), and the
@@ -100,6 +103,9 @@ class VortexLatticeState:
     history
         Earlier solutions for the circulation's time derivative: up to two pairs
         ``(time, circulation list)``, oldest first, from steps after the start.
+    previous_wake_velocity, previous_dt
+        The wake velocities of the step before ``time`` and that step's length [s], for the
+        second-order convection (None before the second step).
     """
 
     time: float
@@ -108,6 +114,8 @@ class VortexLatticeState:
     wake_velocity: list[FloatArray]
     kinematics: list[SurfaceKinematics]
     history: list[tuple[float, list[FloatArray]]] = field(default_factory=list)
+    previous_wake_velocity: list[FloatArray] | None = None
+    previous_dt: float | None = None
 
 
 class VortexLatticeModel(AerodynamicModel):
@@ -249,6 +257,8 @@ class VortexLatticeModel(AerodynamicModel):
         state.time = float(time)
         state.kinematics = list(kinematics)
         segment_velocity, wake_velocity = self._flow_velocities(state)
+        state.previous_wake_velocity = state.wake_velocity
+        state.previous_dt = dt
         state.wake_velocity = wake_velocity
         return [
             self._loads(i, circulation[i], rates[i], segment_velocity[i])
@@ -364,11 +374,28 @@ class VortexLatticeModel(AerodynamicModel):
                 state.wakes[i] = self._steady_trailing_wake(te, placed.kinematics)
                 continue
             wake = state.wakes[i]
-            wake.advance(state.wake_velocity[i] * dt, dt)
+            wake.advance(self._wake_displacement(state, i, dt), dt)
             # the row that left the trailing edge last step: a quarter step behind it
             wake.nodes[0] = te + self.shed_fraction * (wake.nodes[0] - te)
             wake.shed_row(te)
             wake.truncate(self.max_wake_age)
+
+    @staticmethod
+    def _wake_displacement(state: VortexLatticeState, i: int, dt: float) -> FloatArray:
+        """Displacement [m] of wake i's nodes over dt: variable-step AB2, Euler where new.
+
+        Row r of the current velocities is row r - 1 of the previous ones (one row was shed in
+        between; rows dropped by the age limit are the far ones).
+        """
+        current = state.wake_velocity[i]
+        displacement = current * dt
+        previous = None if state.previous_wake_velocity is None else state.previous_wake_velocity[i]
+        if previous is None or state.previous_dt is None:
+            return displacement
+        m = min(current.shape[0] - 1, previous.shape[0])
+        ratio = dt / (2.0 * state.previous_dt)
+        displacement[1 : 1 + m] += dt * ratio * (current[1 : 1 + m] - previous[:m])
+        return displacement
 
     def _steady_trailing_wake(self, te: FloatArray, kin: SurfaceKinematics) -> Wake:
         """One ring row from the trailing edge far along the relative wind (lumped vortex)."""
