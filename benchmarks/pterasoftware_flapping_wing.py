@@ -39,13 +39,22 @@ How it is set up in PteraSoftware
 * Solver: ``UnsteadyRingVortexLatticeMethodSolver.run(prescribed_wake=False)`` (free wake;
   ``--wake prescribed`` for its prescribed wake, the counterpart of papilio's ``--wake
   rigid``), ``calculate_streamlines=False`` (post-processing only), no progress bar.
-* Coefficients: PteraSoftware's own coefficients use the airplane's ``s_ref`` and wind axes;
-  to avoid any convention question this script sums the panel forces in the first
+* Coefficients: PteraSoftware's own coefficients use the airplane's ``s_ref`` and wind axes,
+  and the airplanes its movement generates for each step carry ``s_ref = 2 m^2`` (the first
+  Wing's area, the half after the split) although the base airplane is given 4 m^2, so they
+  would come out twice ours. This script therefore sums the panel forces in the first
   airplane's geometry axes (x aft, y right, z up, the same axes as papilio's case) and
   projects them on the free stream direction ``vInf_GP1__E`` (drag) and on the normal to it
   in the x-z plane pointing up (lift), divided by q S with S = 4 m^2. Means are plain
   arithmetic means of steps STEPS-49..STEPS, as papilio's (PteraSoftware's own
   ``finalMeanForceCoefficients_W`` is a trapezoidal average over its last cycle).
+
+Differences that remain (PteraSoftware's own modelling, not settable through its API): its
+vortex cores start at 3% of the wing's mean chord for bound and wake segments alike and grow
+with age (Lamb-Oseen with Squire's parameter 1e-4, nu = 15.06e-6 m^2/s), which is not
+papilio's core model; it takes the surface motion velocity and dGamma/dt as first-order
+backward differences (papilio: analytic rates and BDF2), which shows as a one-step phase lag
+of its CL history but does not move the means over a whole flap.
 
 ``wall_s`` is the wall time of ``solver.run()`` only (building the problem, which meshes
 every step's geometry up front, is not timed), after a short warm-up run that compiles the

@@ -67,7 +67,7 @@ def test_polydata_round_trip_is_exact(tmp_path: Path, encoding: str) -> None:
     for name, arr in cell.items():
         np.testing.assert_array_equal(back["cell_data"][name], arr)
     np.testing.assert_array_equal(back["point_data"]["age"], pdata["age"])
-    assert back["cell_data"]["surface"].dtype == np.int64
+    assert back["cell_data"]["surface"].dtype == np.int32  # integers that fit: Int32
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temp files left
 
 

@@ -124,10 +124,12 @@ def test_plot_command_redraws_figures(tmp_path: Path, capsys) -> None:
     model = flapped_model(2)
     with VtkSeriesWriter(tmp_path) as writer:
         writer.add_step(0.4, model)
+        writer.add_points("tracers", 0.4, np.random.default_rng(0).normal(size=(20, 3)),
+                          {"age": np.linspace(0.0, 0.4, 20)})
     assert main(["plot", str(tmp_path)]) == 0
     printed = capsys.readouterr().out.split()
     names = {Path(p).name for p in printed}
-    assert "aero_loads.png" in names and "wings_and_wake.png" in names
+    assert {"aero_loads.png", "wings_and_wake.png", "tracers.png"} <= names
     assert "sensor_loads.png" in names and "thorax_coordinates.png" not in names  # mode read
     for p in printed:
         assert Path(p).parent == tmp_path / "figures"

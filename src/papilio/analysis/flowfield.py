@@ -42,7 +42,20 @@ class VelocitySource(Protocol):
     """Anything that gives the air velocity at points: a VortexLatticeModel, an analytic field."""
 
     def induced_velocity(self, points: FloatArray, include_freestream: bool = True) -> FloatArray:
-        """Air velocity [m/s] at points (..., 3) [m]."""
+        """Air velocity [m/s] at points.
+
+        Parameters
+        ----------
+        points
+            (..., 3) positions [m].
+        include_freestream
+            Add the free stream.
+
+        Returns
+        -------
+        ndarray
+            (..., 3) velocities [m/s].
+        """
         ...
 
 
@@ -345,7 +358,9 @@ class TracerLine:
       tracers move by one step of ``scheme`` (``"rk2"`` Heun or ``"rk4"`` classical), e.g. to
       draw streamlines of one instant.
 
-    A uniform stream moves every tracer by exactly ``U dt`` per step in both modes.
+    A uniform stream moves every tracer by exactly ``U dt`` per step in both modes. A frozen
+    step leaves no stored ``k1``, so a running step right after one takes ``k1`` from the
+    stepped state (first order for that step).
 
     Parameters
     ----------
@@ -407,7 +422,20 @@ class TracerLine:
         return self.time - self.release_time
 
     def release_time_of(self, k: int) -> float:
-        """Time [s] of release number ``k`` (0 = the first, at ``start_time``)."""
+        """Nominal time [s] of release number ``k``.
+
+        Parameters
+        ----------
+        k
+            Release index (0 = the first, at ``start_time``).
+
+        Returns
+        -------
+        float
+            ``start_time + k release_interval``. A release happens at the end of the first
+            step that reaches that time (the tracers appear on the line then; their ``age``
+            counts from the nominal time).
+        """
         return self._first_release + k * (self.release_interval or 0.0)
 
     def _release_due(self) -> None:

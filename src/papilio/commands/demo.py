@@ -6,15 +6,24 @@ at the aerodynamic step. Vortex lattice with the **rigid** wake (the free wake i
 hardened by the lead: it blew up in our runs), 4 x 8 panels per wing, 80 steps per flap, wake
 kept 2 flaps. The free butterfly is longitudinally unstable (seed 001); if it tumbles beyond
 the divergence limits the demo keeps the results up to then and says so (exit code 0).
-Writes ``DIR/results.nc`` and ``DIR/summary.json`` (and figures when
-``papilio.viz.figures`` exists) and prints the summary.
+Writes what ``papilio run`` writes (``DIR/results.nc``, checkpoint, VTK frames in ``DIR/vtk/``,
+figures with the 3D view of wings and wake) plus ``DIR/summary.json`` and the demo's extras
+(:class:`DemoExtras`): an animation of the last flap (``DIR/flap.mp4``, a GIF if ffmpeg is
+unusable), the flow on a plane through the left wing at the end with its Q-criterion
+(``DIR/flow_plane.vti`` + ``.png``) and a smoke wire of passive tracers released upstream from
+the release on (``DIR/tracers.png`` + ``.vtp``), and prints the summary.
 """
 
 from __future__ import annotations
 
 import argparse
+import time
+from collections import deque
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 #: The demo's settings (see the module docstring).
 DEMO_CASE = "yokoyama2013_free_flight"
@@ -57,10 +66,115 @@ def demo_case(flaps: int = DEMO_FLAPS):  # noqa: ANN201 - papilio.io.case.Case
     return case.with_time(steps_per_flap=DEMO_STEPS_PER_FLAP).with_flaps(flaps)
 
 
+class DemoExtras:
+    """The demo's animation, flow plane and smoke wire (see the module docstring).
+
+    Parameters
+    ----------
+    frame_every
+        One animation frame every this many steps (the last flap's frames are kept).
+    tracer_points
+        Tracers per release of the smoke wire.
+    tracer_every
+        The tracers move every this many steps (Heun's RK2 through the model states).
+    plane_shape
+        Points of the flow plane along lab x and y.
+    """
+
+    def __init__(self, frame_every: int = 4, tracer_points: int = 12, tracer_every: int = 2,
+                 plane_shape: tuple[int, int] = (56, 40)) -> None:
+        self.frame_every = int(frame_every)
+        self.tracer_every = int(tracer_every)
+        self.tracer_points = int(tracer_points)
+        self.plane_shape = plane_shape
+        self.frames: deque[Any] = deque()
+        self.tracers: Any = None
+        self.active = False
+        #: what :func:`papilio.commands.run.execute` adds to the summary: ``demo_extras_s``,
+        #: the wall time [s] of the extras (hooks during the run + writing at the end).
+        self.summary: dict[str, float] = {"demo_extras_s": 0.0}
+
+    def _timed(self, fn: Any) -> Any:
+        def hook(loop: Any) -> None:
+            start = time.perf_counter()
+            fn()
+            self.summary["demo_extras_s"] += time.perf_counter() - start
+        return hook
+
+    def install(self, sim: Any) -> None:
+        """Hooks: a snapshot every ``frame_every`` steps, the tracers every ``tracer_every``."""
+        from papilio.commands.run import is_vortex_lattice
+
+        if not is_vortex_lattice(sim.aero):
+            return
+        self.active = True
+        self.frames = deque(maxlen=sim.case.time.steps_per_flap // self.frame_every + 1)
+        sim.loop.add_hook(self._timed(lambda: self._snapshot(sim)), every=self.frame_every)
+        sim.loop.add_hook(self._timed(lambda: self._tracers(sim)), every=self.tracer_every)
+
+    def _snapshot(self, sim: Any) -> None:
+        from papilio.commands.run import model_snapshot
+
+        self.frames.append(model_snapshot(sim))
+
+    def _tracers(self, sim: Any) -> None:
+        from papilio.analysis.flowfield import TracerLine
+
+        loop, aero, period = sim.loop, sim.aero, sim.case.period
+        if self.tracers is None:
+            if loop.t < -1e-9 * period:  # from the release (t = 0) on
+                return
+            left = np.asarray(aero.placed_panel_nodes()[0]).reshape(-1, 3)
+            lo, hi = left.min(axis=0), left.max(axis=0)
+            x0 = lo[0] - 0.5 * (hi[0] - lo[0]) - 0.01  # upstream of the wings (air: +x)
+            zc = float(np.mean(left[:, 2]))
+            yc, h = float(np.mean(left[:, 1])), max(float(hi[1] - lo[1]), 0.02)
+            self.tracers = TracerLine([x0, yc - h, zc], [x0, yc + h, zc], self.tracer_points,
+                                      release_interval=period / 16.0, start_time=loop.t,
+                                      max_age=period)
+            self.tracers.sample(aero)
+            return
+        self.tracers.advance(aero, loop.t - self.tracers.time)
+
+    def finish(self, sim: Any, out: Path) -> list[str]:
+        """Write the animation, the flow plane and the tracers; their paths."""
+        if not self.active or not self.frames:
+            return []
+        start = time.perf_counter()
+        try:
+            return self._write(sim, out)
+        finally:
+            self.summary["demo_extras_s"] += time.perf_counter() - start
+
+    def _write(self, sim: Any, out: Path) -> list[str]:
+        from papilio.analysis.flowfield import UniformGrid, compute_flow_field
+        from papilio.io.vtk import write_points
+        from papilio.viz.animation import write_animation
+        from papilio.viz.figures import plot_tracers, plot_velocity_plane
+
+        files = [str(write_animation(list(self.frames), out / "flap.mp4", fps=10.0))]
+        left = np.asarray(sim.aero.placed_panel_nodes()[0]).reshape(-1, 3)
+        lo, hi = left.min(axis=0), left.max(axis=0)
+        zc = float(np.mean(left[:, 2]))
+        chord = max(float(hi[0] - lo[0]), 0.02)
+        grid = UniformGrid.from_bounds([lo[0] - 0.5 * chord, lo[1] - chord, zc],
+                                       [hi[0] + 2.0 * chord, hi[1] + chord, zc],
+                                       (*self.plane_shape, 1))
+        field = compute_flow_field(sim.aero, grid)
+        files.append(str(field.write_vti(out / "flow_plane.vti")))
+        files.append(str(plot_velocity_plane(field, out / "flow_plane.png")))
+        if self.tracers is not None and self.tracers.n_tracers:
+            files.append(str(plot_tracers(self.tracers, out / "tracers.png",
+                                          snapshot=self.frames[-1])))
+            files.append(str(write_points(out / "tracers.vtp", self.tracers.positions,
+                                          {"age": self.tracers.age}, encoding="binary")))
+        return files
+
+
 def main(args: argparse.Namespace) -> int:
     """Handler of ``papilio demo``."""
     from papilio.commands.run import execute
 
     case = demo_case(args.flaps)
     return execute(case, Path(args.out), args.json, args.quiet, summary_file="summary.json",
-                   divergence_ok=True)
+                   divergence_ok=True, extras=[DemoExtras()])

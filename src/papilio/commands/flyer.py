@@ -81,6 +81,8 @@ def _handle(args: argparse.Namespace) -> int:
         print(json.dumps(out))
         return 0
     print(f"aero model   : {result.aero}")
+    if cfg.aero.model == "quasi-steady":
+        print(f"force axes   : {cfg.aero.force_axes}, elements: {cfg.aero.elements}")
     print(f"mean lift    : {result.mean_lift:.4f} N")
     print(f"mean thrust  : {result.mean_thrust:.4f} N")
     print(f"weight       : {result.weight:.4f} N (20.6 g)")

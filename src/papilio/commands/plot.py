@@ -6,7 +6,9 @@ Usage::
 
 Draws every figure the dataset supports (:func:`papilio.viz.figures.plot_all`); when the run
 also wrote VTK files (``DIR/vtk/wings.pvd``, ``wake.pvd``, ``body.pvd``), the last saved step
-is drawn as a 3D view of wings and wake (``wings_and_wake.png``). Prints one line per file.
+is drawn as a 3D view of wings and wake (``wings_and_wake.png``), and the last tracer set
+(``DIR/vtk/tracers.pvd``, from ``VtkSeriesWriter.add_points("tracers", ...)``) as
+``tracers.png``. Prints one line per file.
 """
 
 from __future__ import annotations
@@ -17,6 +19,25 @@ from pathlib import Path
 from typing import Any
 
 from papilio.errors import ConfigError
+
+
+def _last_tracers(vtk_dir: Path) -> Any:
+    """The last saved tracer set (DIR/vtk/tracers.pvd) with positions, age and time, or None."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from papilio.io.vtk import read_pvd, read_vtk_xml
+
+    pvd = vtk_dir / "tracers.pvd"
+    if not pvd.is_file():
+        return None
+    entries = read_pvd(pvd)
+    if not entries:
+        return None
+    data = read_vtk_xml(vtk_dir / entries[-1].file)
+    age = data["point_data"].get("age", np.zeros(len(data["points"])))
+    return SimpleNamespace(positions=data["points"], age=age, time=entries[-1].time)
 
 
 def _last_snapshot(vtk_dir: Path) -> Any:
@@ -84,13 +105,18 @@ def run_plot(args: argparse.Namespace) -> int:
 
     data = load_results(args.dir)
     out = Path(args.out) if args.out else Path(args.dir) / "figures"
+    vtk_dir = Path(args.dir) / "vtk"
     try:
-        snapshot = _last_snapshot(Path(args.dir) / "vtk")
+        snapshot, tracers = _last_snapshot(vtk_dir), _last_tracers(vtk_dir)
     except Exception as err:  # noqa: BLE001  (a damaged VTK folder must not stop the plots)
         first = (str(err).splitlines() or [type(err).__name__])[0]
         print(f"papilio: warning: VTK files not drawn ({first})", file=sys.stderr)
-        snapshot = None
+        snapshot, tracers = None, None
     paths = plot_all(data, out, snapshot=snapshot, vertical_axis=args.vertical_axis)
+    if tracers is not None and len(tracers.positions):
+        from papilio.viz.figures import plot_tracers
+
+        paths.append(plot_tracers(tracers, out / "tracers.png", snapshot=snapshot))
     if not paths:
         raise ConfigError(f"{Path(args.dir) / 'results.nc'}: has none of the plotted variables")
     for p in paths:

@@ -3,13 +3,21 @@
 Usage::
 
     papilio run cases/yokoyama2013_tethered.toml --out out/tethered [--flaps N] [--json]
-                                                 [--quiet]
+                                                 [--quiet] [--resume]
 
 The case is validated before anything is computed or created: a bad case prints one line and
 exits with code 2, leaving no output folder. The results are written through a temporary file
 (``os.replace``), so no half-written ``results.nc`` is left. A diverging run writes its results
-up to the divergence, then reports it (exit code 2). Progress: one line per flap on stderr (a
-tqdm bar when stderr is a terminal) unless ``--quiet``.
+up to the divergence, then reports it on one line naming the time (exit code 2). Progress: one
+line per flap on stderr (a tqdm bar when stderr is a terminal) unless ``--quiet``.
+
+Other files: ``DIR/checkpoint.npz`` every ``output.checkpoint_every_flaps`` flaps (atomic;
+:class:`papilio.simulate.checkpoint.SimulationState`), from which ``--resume`` continues to the
+same results as an uninterrupted run (a checkpoint of another case is refused, naming what
+differs; ``--flaps`` may be raised); with the vortex lattice, VTK frames of the wings, wake and
+body every ``output.vtk_every_steps`` steps in ``DIR/vtk/`` (``wings.pvd``, ``wake.pvd``,
+``body.pvd``); the figures of :func:`papilio.viz.figures.plot_all` with a 3D view of the last
+instant. The summary lists every file written (``files``).
 """
 
 from __future__ import annotations
@@ -19,9 +27,10 @@ import importlib
 import json
 import math
 import sys
-from collections.abc import Callable
+import time as _time
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from papilio.errors import ConfigError, DivergenceError
 
@@ -35,19 +44,29 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--flaps", type=int, default=None, help="number of flaps (overrides the case)")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--resume", action="store_true",
+                   help="continue from DIR/checkpoint.npz (same case; --flaps may be raised)")
     p.set_defaults(handler=main)
 
 
-def progress_printer(n_flaps: int, lead: int, quiet: bool) -> tuple[Callable[..., None] | None,
-                                                                    Callable[[], None]]:
-    """A per-flap progress callback (tqdm on a terminal) and its closer."""
+#: The checkpoint's file name in the output folder.
+CHECKPOINT = "checkpoint.npz"
+
+
+def progress_printer(n_flaps: int, lead: int, quiet: bool, done: int = 0
+                     ) -> tuple[Callable[..., None] | None, Callable[[], None]]:
+    """A per-flap progress callback and its closer.
+
+    A tqdm bar when stderr is a terminal, else one plain line per flap on stderr; nothing when
+    ``quiet``. ``done``: flaps already run (a resumed run; lead-in flaps included).
+    """
     if quiet:
         return None, lambda: None
     if sys.stderr.isatty():
         try:
             from tqdm import tqdm
 
-            bar = tqdm(total=n_flaps + lead, unit="flap", file=sys.stderr)
+            bar = tqdm(total=n_flaps + lead, initial=done, unit="flap", file=sys.stderr)
 
             def tick(flap: int, total: int, t: float) -> None:
                 bar.update(1)
@@ -67,8 +86,11 @@ def progress_printer(n_flaps: int, lead: int, quiet: bool) -> tuple[Callable[...
     return line, lambda: None
 
 
-def write_figures(dataset: Any, out: Path) -> list[str]:
-    """Call ``papilio.viz.figures.plot_all`` if it exists; figure paths (else [])."""
+def write_figures(dataset: Any, out: Path, snapshot: Any | None = None) -> list[str]:
+    """Call ``papilio.viz.figures.plot_all`` if it exists; figure paths (else []).
+
+    ``snapshot``: the wings and wake (:class:`papilio.viz.scene.Snapshot`) for the 3D view.
+    """
     try:
         figures = importlib.import_module("papilio.viz.figures")
     except ImportError:
@@ -76,13 +98,121 @@ def write_figures(dataset: Any, out: Path) -> list[str]:
     plot_all = getattr(figures, "plot_all", None)
     if plot_all is None:
         return []
-    return [str(p) for p in plot_all(dataset, out)]
+    if snapshot is None:
+        return [str(p) for p in plot_all(dataset, out)]
+    return [str(p) for p in plot_all(dataset, out, snapshot=snapshot)]
+
+
+def is_vortex_lattice(aero: Any) -> bool:
+    """Whether ``aero`` is a :class:`papilio.aero.vlm.VortexLatticeModel`."""
+    from papilio.aero.vlm import VortexLatticeModel
+
+    return isinstance(aero, VortexLatticeModel)
+
+
+def body_poses(sim: Any) -> dict[str, Any]:
+    """The bodies' poses (lab frame = the aerodynamics model's frame) at the loop's state."""
+    return sim.system.body_states(sim.loop.q, sim.loop.qd, frame="lab")
+
+
+def model_snapshot(sim: Any) -> Any | None:
+    """The wings, wake and body of ``sim`` now, for 3D views (None without a vortex lattice)."""
+    if not is_vortex_lattice(sim.aero):
+        return None
+    from papilio.io.vtk import butterfly_body_shapes
+    from papilio.viz.scene import snapshot_from_model
+
+    return snapshot_from_model(sim.aero, sim.loop.t, body_poses=body_poses(sim),
+                               body_shapes=butterfly_body_shapes(sim.case.butterfly))
+
+
+class RunExtra(Protocol):
+    """Something a command adds to a run (e.g. the demo's animation and flow field)."""
+
+    def install(self, sim: Any) -> None:
+        """Add hooks to ``sim.loop`` before the run."""
+
+    def finish(self, sim: Any, out: Path) -> list[str]:
+        """Write its files into ``out`` after the run (also after a divergence); paths."""
+
+
+class RunOutputs:
+    """The files a run writes besides ``results.nc``: checkpoints and VTK frames.
+
+    Parameters
+    ----------
+    sim
+        The simulation (fresh or restored from ``resumed``).
+    out
+        The output folder.
+    resumed
+        The checkpoint the run continues from (VTK series are continued from its time).
+    """
+
+    def __init__(self, sim: Any, out: Path, resumed: Any | None = None) -> None:
+        self.sim = sim
+        self.out = out
+        self.files: list[str] = []
+        self.checkpoint_s: list[float] = []
+        self.vtk = None
+        case = sim.case
+        every = case.vtk_every_steps
+        if every and is_vortex_lattice(sim.aero):
+            from papilio.io.vtk import VtkSeriesWriter, butterfly_body_shapes
+
+            self.vtk = VtkSeriesWriter(out, body_shapes=butterfly_body_shapes(case.butterfly))
+            if resumed is not None:
+                self._continue_vtk(resumed.time)
+            sim.loop.add_hook(self._frame, every=every)
+
+    def _continue_vtk(self, t: float) -> None:
+        """Keep the series entries up to ``t`` [s] from the existing ``.pvd`` files."""
+        from papilio.io.vtk import read_pvd
+
+        writer = self.vtk
+        assert writer is not None
+        tol = 1e-9 * self.sim.case.dt
+        for series in writer._series.values():  # noqa: SLF001 - no public resume API
+            pvd = writer.directory / series.pvd
+            if pvd.exists():
+                series.entries = [e for e in read_pvd(pvd) if e.time <= t + tol]
+        writer._count = len(writer._series["wings"].entries)  # noqa: SLF001
+
+    def _frame(self, loop: Any) -> None:
+        assert self.vtk is not None
+        paths = self.vtk.add_step(loop.t, loop.aero, loads=loop.loads.surfaces,
+                                  body_poses=body_poses(self.sim))
+        self.files.extend(str(p) for p in paths)
+
+    def on_flap(self, sim: Any) -> None:
+        """Save ``DIR/checkpoint.npz`` when ``output.checkpoint_every_flaps`` flaps are done."""
+        every = sim.case.checkpoint_every_flaps
+        if not every or sim.flaps_done % every:
+            return
+        start = _time.perf_counter()
+        meta = {"vtk_frames": self.vtk.n_steps if self.vtk is not None else 0}
+        path = str(sim.state(meta).save(self.out / CHECKPOINT))
+        self.checkpoint_s.append(_time.perf_counter() - start)
+        if path not in self.files:
+            self.files.append(path)
+
+    def close(self) -> list[str]:
+        """Finish the VTK series; every file written (frames, ``.pvd``, checkpoint)."""
+        if self.vtk is not None:
+            for p in self.vtk.close():
+                if str(p) not in self.files:
+                    self.files.append(str(p))
+        return list(self.files)
 
 
 def format_summary(summary: dict[str, Any]) -> str:
     """Plain-text summary, one ``key: value`` per line."""
     lines = []
     for k, val in summary.items():
+        if k == "files" and isinstance(val, list):
+            lines.append(f"files: {len(val)}")
+            lines.extend(f"  {x}" for x in group_files(val))
+            continue
         if isinstance(val, float):
             lines.append(f"{k}: {val:.6g}")
         elif isinstance(val, list):
@@ -91,6 +221,31 @@ def format_summary(summary: dict[str, Any]) -> str:
         else:
             lines.append(f"{k}: {val}")
     return "\n".join(lines)
+
+
+def group_files(paths: Sequence[str]) -> list[str]:
+    """File paths with numbered series (``wings_000000.vtp`` ...) folded into one line."""
+    import re
+
+    groups: dict[tuple[str, str], list[str]] = {}
+    order: list[tuple[str, str]] = []
+    for p in paths:
+        m = re.fullmatch(r"(.*_)(\d{6})(\.\w+)", p)
+        key = (m.group(1), m.group(3)) if m else (p, "")
+        if key not in groups:
+            groups[key] = []
+            order.append(key)
+        groups[key].append(m.group(2) if m else "")
+    out = []
+    for key in order:
+        nums = groups[key]
+        if key[1] == "":
+            out.append(key[0])
+        elif len(nums) == 1:
+            out.append(f"{key[0]}{nums[0]}{key[1]}")
+        else:
+            out.append(f"{key[0]}{{{min(nums)}..{max(nums)}}}{key[1]} ({len(nums)} files)")
+    return out
 
 
 def _clean(value: Any) -> Any:
@@ -104,41 +259,84 @@ def _clean(value: Any) -> Any:
 
 
 def execute(case: Any, out: Path, as_json: bool, quiet: bool,
-            summary_file: str | None = None, divergence_ok: bool = False) -> int:
+            summary_file: str | None = None, divergence_ok: bool = False,
+            resume: bool = False, extras: Sequence[RunExtra] = ()) -> int:
     """Run a validated case into ``out`` and print its summary (shared with ``demo``).
 
     ``divergence_ok``: a diverging run (e.g. the demo's free flight tumbling, seed 001's
-    finding) still writes its results and summary (with ``diverged_at_s``) and returns 0.
+    finding) still writes its results and summary (with ``diverged_at_s``) and returns 0;
+    otherwise the results up to the divergence are written and a one-line
+    :class:`~papilio.errors.DivergenceError` (naming the time) is raised (exit code 2).
+    ``resume``: continue from ``out/checkpoint.npz``. ``extras``: see :class:`RunExtra`.
     """
     from papilio.simulate import Simulation, write_dataset
+    from papilio.simulate.checkpoint import SimulationState
 
-    sim = Simulation(case)
-    tick, close = progress_printer(case.time.flaps, sim.lead_flaps, quiet)
+    state = None
+    if resume:
+        ck = out / CHECKPOINT
+        if not ck.exists():
+            raise ConfigError(f"--resume: no checkpoint {str(ck)!r} to continue from")
+        state = SimulationState.load(ck)
+        sim = Simulation.from_state(case, state)  # ConfigError if the case differs
+    else:
+        sim = Simulation(case)
+    tick, close = progress_printer(case.time.flaps, sim.lead_flaps, quiet, sim.flaps_done)
     out.mkdir(parents=True, exist_ok=True)
+    outputs = RunOutputs(sim, out, state)
+    for extra in extras:
+        extra.install(sim)
+    results = str(out / "results.nc")
     try:
-        result = sim.run(progress=tick)
+        result = sim.run(progress=tick, on_flap=outputs.on_flap)
     except DivergenceError as err:
         close()
+        files = outputs.close()
         ds = getattr(err, "dataset", None)
         if ds is not None:
-            write_dataset(ds, str(out / "results.nc"))
-            if summary_file:
-                (out / summary_file).write_text(json.dumps(_clean(err.summary), indent=2) + "\n")
+            write_dataset(ds, results)
+            files.append(results)
+        extra_summary: dict[str, Any] = {}
+        if divergence_ok and ds is not None:  # the demo: its figures up to the divergence
+            figures = write_figures(ds, out, model_snapshot(sim))
+            files.extend(figures)
+        for extra in extras:
+            files.extend(extra.finish(sim, out))
+            extra_summary.update(getattr(extra, "summary", {}))
+        if summary_file:
+            files.append(str(out / summary_file))
+        summary = _clean(dict(getattr(err, "summary", {}), **extra_summary, diverged=str(err),
+                              files=files))
+        if summary_file:
+            (out / summary_file).write_text(json.dumps(summary, indent=2) + "\n")
         if not divergence_ok:
-            raise DivergenceError(f"{err} (results up to then in {out / 'results.nc'})",
-                                  time=err.time) from None
+            raise DivergenceError(f"the run diverged at t = {err.time:.6g} s: {err} (results "
+                                  f"up to then in {results})", time=err.time) from None
         print(f"papilio: the run diverged: {err}", file=sys.stderr)
-        summary = _clean(dict(err.summary, diverged=str(err)))
         print(json.dumps(summary) if as_json else format_summary(summary))
         return 0
     close()
-    engine = write_dataset(result.dataset, str(out / "results.nc"))
+    files = outputs.close()
+    engine = write_dataset(result.dataset, results)
+    files.append(results)
     summary = dict(result.summary)
-    summary["results"] = str(out / "results.nc")
+    summary["results"] = results
     summary["results_engine"] = engine
-    figures = write_figures(result.dataset, out)
+    if outputs.checkpoint_s:
+        summary["checkpoints"] = len(outputs.checkpoint_s)
+        summary["checkpoint_mean_s"] = sum(outputs.checkpoint_s) / len(outputs.checkpoint_s)
+    if outputs.vtk is not None:
+        summary["vtk_frames"] = outputs.vtk.n_steps
+    figures = write_figures(result.dataset, out, model_snapshot(sim))
     if figures:
         summary["figures"] = figures
+        files.extend(figures)
+    for extra in extras:
+        files.extend(extra.finish(sim, out))
+        summary.update(getattr(extra, "summary", {}))
+    if summary_file:
+        files.append(str(out / summary_file))
+    summary["files"] = files
     summary = _clean(summary)
     if summary_file:
         (out / summary_file).write_text(json.dumps(summary, indent=2) + "\n")
@@ -159,4 +357,4 @@ def main(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out = {str(out)!r}: exists and is not a folder")
-    return execute(case, out, args.json, args.quiet)
+    return execute(case, out, args.json, args.quiet, resume=args.resume)

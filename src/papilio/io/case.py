@@ -49,6 +49,8 @@ message naming the key path, the value and what is allowed. Layout (``cases/*.to
     max_attitude_deg = 360.0                # divergence limit for |phi_t|
     [output]
     record_every = 1                        # keep every n-th step in results.nc
+    checkpoint_every_flaps = 1              # DIR/checkpoint.npz every n flaps (0: none)
+    vtk_every_steps = 5                     # vlm: VTK frames every n steps (0: none)
 
 Modes (seed 001 Table II, seed 003): ``tethered`` needs ``thorax.trajectory = "fixed"``;
 ``prescribed`` prescribes the thorax trajectory; ``free_flight`` runs ``prescribed_flaps``
@@ -216,6 +218,12 @@ class Case:
         Free-flight options.
     record_every
         Keep every n-th step.
+    checkpoint_every_flaps
+        ``papilio run`` saves ``DIR/checkpoint.npz`` every this many flaps (lead-in flaps of
+        a free flight count; 0: no checkpoints).
+    vtk_every_steps
+        ``papilio run`` writes VTK frames of the wings, wake and body every this many steps
+        when the aerodynamics is the vortex lattice (0: none).
     source
         File the case came from ("" if built in memory).
     """
@@ -235,6 +243,8 @@ class Case:
     free_flight: FreeFlightConfig
     record_every: int = 1
     source: str = ""
+    checkpoint_every_flaps: int = 1
+    vtk_every_steps: int = 5
 
     @property
     def period(self) -> float:
@@ -299,6 +309,7 @@ def case_from_mapping(
     """
     if not isinstance(data, Mapping):
         raise ConfigError(f"case = {data!r}: must be a table (mapping)")
+    _check_key_names(data, "")
     v.check_keys(data, "", ["mode"], [k for k in _TOP_KEYS if k != "mode"])
     name = v.get_str(data, "", "name") if "name" in data else default_name
     description = v.get_str(data, "", "description") if "description" in data else ""
@@ -312,15 +323,33 @@ def case_from_mapping(
     free = _free_flight(_table(data, "", "free_flight"), mode)
     thorax, law, v0 = _thorax(_table(data, "", "thorax"), mode, kinematics)
     out_t = _table(data, "", "output")
-    v.check_keys(out_t, "output", [], ["record_every"])
-    record_every = _int(out_t, "output", "record_every", 1, lower=1) if out_t else 1
+    v.check_keys(out_t, "output", [], ["record_every", "checkpoint_every_flaps",
+                                       "vtk_every_steps"])
+    record_every = _int(out_t, "output", "record_every", 1, lower=1)
+    checkpoint_every = _int(out_t, "output", "checkpoint_every_flaps", 1, lower=0,
+                            upper=100000)
+    vtk_every = _int(out_t, "output", "vtk_every_steps", 5, lower=0, upper=10**9)
     return Case(name=name, description=description, mode=mode, preset=preset,
                 butterfly=butterfly, kinematics=kinematics, flow=flow, thorax=thorax,
                 thorax_law=law, initial_velocity=v0, aerodynamics=aero, time=time,
-                free_flight=free, record_every=record_every, source=source)
+                free_flight=free, record_every=record_every, source=source,
+                checkpoint_every_flaps=checkpoint_every, vtk_every_steps=vtk_every)
 
 
 # ---------------------------------------------------------------------------- helpers
+def _check_key_names(data: Any, path: str) -> None:
+    """Refuse keys that are not printable strings anywhere in the case (one-line messages)."""
+    if isinstance(data, Mapping):
+        for key, value in data.items():
+            if not isinstance(key, str) or not key.isprintable():
+                raise ConfigError(f"{v.join(path, repr(key))}: not a "
+                                  "valid key (keys are printable strings)")
+            _check_key_names(value, v.join(path, key))
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            _check_key_names(value, f"{path}[{i}]")
+
+
 def _table(data: Mapping[str, Any], path: str, key: str, required: bool = False
            ) -> Mapping[str, Any]:
     if key not in data:

@@ -107,7 +107,8 @@ def data_array_xml(
     ----------
     values
         The values (any shape; written flattened in C order). Booleans are written as UInt8,
-        other integer kinds as Int64, floats as Float64 unless already Float32.
+        other integers as Int32 where they fit (else Int64), floats as Float64 unless
+        already Float32.
     name
         The ``Name`` attribute, or None for none.
     encoding
@@ -123,8 +124,10 @@ def data_array_xml(
     values = np.asarray(values)
     if values.dtype.kind == "b":
         values = values.astype(np.uint8)
-    elif values.dtype.kind in "iu" and values.dtype not in _VTK_TYPES:
-        values = values.astype(np.int64)
+    elif values.dtype.kind in "iu" and values.dtype != np.uint8:
+        # Int32 where the values fit (half the bytes of Int64; VTK reads either)
+        fits = values.size == 0 or (values.min() >= -(2**31) and values.max() < 2**31)
+        values = values.astype(np.int32 if fits else np.int64)
     elif values.dtype.kind == "f" and values.dtype not in _VTK_TYPES:
         values = values.astype(np.float64)
     vtk_type = _VTK_TYPES[values.dtype]
@@ -849,13 +852,15 @@ def read_vtk_xml(path: str | os.PathLike[str]) -> dict[str, Any]:
         return values.reshape(-1, k) if k > 1 else values
 
     piece = root.find(f"{kind}/Piece")
-    assert piece is not None, f"{path}: no Piece"
+    if piece is None:
+        raise ValueError(f"{path}: no <{kind}><Piece> element")
     for tag, key in (("PointData", "point_data"), ("CellData", "cell_data")):
         block = piece.find(tag)
         out[key] = {} if block is None else {e.attrib["Name"]: parse(e) for e in block}
     if kind == "PolyData":
         pts = piece.find("Points/DataArray")
-        assert pts is not None
+        if pts is None:
+            raise ValueError(f"{path}: no <Points> array")
         out["points"] = parse(pts).reshape(-1, 3)
         arrays = {e.attrib["Name"]: parse(e) for e in piece.findall("Polys/DataArray")}
         conn, offsets = arrays["connectivity"], arrays["offsets"]
@@ -864,7 +869,8 @@ def read_vtk_xml(path: str | os.PathLike[str]) -> dict[str, Any]:
         out["n_verts"] = int(piece.attrib["NumberOfVerts"])
     elif kind == "ImageData":
         image = root.find("ImageData")
-        assert image is not None
+        if image is None:
+            raise ValueError(f"{path}: no <ImageData> element")
         out["origin"] = np.array(image.attrib["Origin"].split(), dtype=float)
         out["spacing"] = np.array(image.attrib["Spacing"].split(), dtype=float)
         out["extent"] = np.array(image.attrib["WholeExtent"].split(), dtype=int)

@@ -105,9 +105,53 @@ class AddedMassEstimate:
         return out
 
 
+class LatticeAddedMass:
+    """The vortex lattice's own generalized added mass (exact for the discrete model).
+
+    Built from :meth:`papilio.aero.vlm.VortexLatticeModel.added_mass_operator` at the last
+    aerodynamic step: ``M_a = -U_f^T diag(rho A) influence^-1 U_c`` with ``U`` the normal
+    projections of the point Jacobians at the collocation and force points. Unlike the
+    flat-plate :class:`AddedMassEstimate` it matches the air's acceleration-proportional
+    reaction as the lattice computes it, so the stabilized equations treat it implicitly with
+    no residual lag (measured: the free flight of individual B converges with the step).
+
+    Parameters
+    ----------
+    system
+        The multibody system (its ``lab`` frame is the aerodynamics model's inertial frame).
+    aero
+        The vortex-lattice model, surfaces in the order of ``bodies``.
+    bodies
+        The body carrying each lattice surface.
+    """
+
+    def __init__(self, system: MultibodySystem, aero: object,
+                 bodies: Sequence[str]) -> None:
+        self.system = system
+        self.aero = aero
+        self.bodies = tuple(bodies)
+
+    def matrix(self, q: FloatArray) -> FloatArray:
+        """(n, n) generalized added mass at ``q`` from the last aerodynamic step."""
+        op = self.aero.added_mass_operator()  # type: ignore[attr-defined]
+        n = self.system.n
+        states = self.system.body_states(q, np.zeros(n), frame="lab")
+        rows_c = np.empty((op.normals.shape[0], n))
+        rows_f = np.empty_like(rows_c)
+        for k, body in enumerate(self.bodies):
+            sl = slice(op.offsets[k], op.offsets[k + 1])
+            origin = states[body].position
+            jac = self.system.point_jacobian(q, body, origin)  # (6, n) at the body origin
+            nor = op.normals[sl]
+            # n . (v_o + w x r) = n . v_o + (r x n) . w
+            rows_c[sl] = nor @ jac[:3] + np.cross(op.collocation[sl] - origin, nor) @ jac[3:]
+            rows_f[sl] = nor @ jac[:3] + np.cross(op.force_points[sl] - origin, nor) @ jac[3:]
+        return op.generalized(rows_c, rows_f)
+
+
 def stabilized_rhs_shift(added: FloatArray, qdd_ref: FloatArray) -> FloatArray:
     """``M_a qdd*``: the right-hand-side term of the stabilized equations."""
     return added @ qdd_ref
 
 
-__all__: Sequence[str] = ("AddedMassEstimate", "stabilized_rhs_shift")
+__all__: Sequence[str] = ("AddedMassEstimate", "LatticeAddedMass", "stabilized_rhs_shift")

@@ -43,13 +43,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from papilio.dynamics import (
     RK4,
+    AB2History,
     AdamsBashforth2,
     Heun,
     Partition,
@@ -122,6 +123,60 @@ class StepRecord:
     body_force: FloatArray
 
 
+@dataclass
+class LoopState:
+    """Everything a :class:`StepLoop` needs to continue a run bit for bit (see
+    :meth:`StepLoop.save_state` / :meth:`StepLoop.restore_state`; the aerodynamics model's
+    memory is saved separately, :mod:`papilio.simulate.checkpoint`).
+
+    Attributes
+    ----------
+    t
+        Time [s] of the current instant.
+    n_steps
+        Steps taken since the start.
+    q, qd
+        (n,) coordinates and rates at ``t``.
+    free
+        Free coordinates of the partition in force (e.g. after a free-flight release).
+    origin
+        (3,) thorax position [m], lab frame, from which the divergence distance is measured.
+    qd_history
+        ``(t, qd)`` at the last (up to three) load evaluations (added-mass stabilization).
+    qdd_ref
+        (n,) the stabilization's ``qdd*`` at ``t`` (None when unused).
+    added_mass
+        (n, n) the added-mass matrix ``M_a`` at ``t`` (None when unused).
+    current
+        The record of the current instant (its ``qdd`` is the integrator's ``f_n``).
+    loads
+        The aerodynamic loads at ``t``, held over the next step.
+    integrator_history
+        The AB2 integrator's memory (None: Heun/RK4, or the next step is a start-up step).
+    records
+        The records kept so far (the results up to ``t``).
+    stale
+        True when ``q``/``qd`` were changed after ``current`` was evaluated (a perturbed
+        state): :meth:`StepLoop.restore_state` re-solves the current accelerations with the
+        held loads.
+    """
+
+    t: float
+    n_steps: int
+    q: FloatArray
+    qd: FloatArray
+    free: tuple[int, ...]
+    origin: FloatArray
+    qd_history: list[tuple[float, FloatArray]]
+    qdd_ref: FloatArray | None
+    added_mass: FloatArray | None
+    current: StepRecord
+    loads: CoupledLoads
+    integrator_history: AB2History | None
+    records: list[StepRecord] = field(default_factory=list)
+    stale: bool = False
+
+
 class StepLoop:
     """Fixed-step simulation of a multibody butterfly coupled with an aerodynamics model.
 
@@ -184,6 +239,8 @@ class StepLoop:
         self.added_mass = added_mass
         self._ma: FloatArray | None = None  # M_a at the step start
         self._qdd_ref: FloatArray | None = None  # qdd* of the stabilization
+        # (t, qd) at the last three load evaluations: qdd* is their backward difference
+        self._qd_history: list[tuple[float, FloatArray]] = []
         steppers = {"ab2": AdamsBashforth2, "heun": Heun, "rk4": RK4}
         self._stepper = steppers[integrator](self._acceleration)
         self.records: list[StepRecord] = []
@@ -208,6 +265,77 @@ class StepLoop:
         if self._current is None:
             raise RuntimeError("StepLoop.start() must be called first")
         return self._current
+
+    @property
+    def loads(self) -> CoupledLoads:
+        """The aerodynamic loads of the current instant (e.g. for VTK pressure jumps)."""
+        if self._loads is None:
+            raise RuntimeError("StepLoop.start() must be called first")
+        return self._loads
+
+    @property
+    def started(self) -> bool:
+        """Whether :meth:`start` (or :meth:`restore_state`) has run."""
+        return self._current is not None
+
+    def save_state(self) -> LoopState:
+        """A copy of the loop's state at the current instant (see :class:`LoopState`).
+
+        The arrays are copies; the records are shared (the loop never changes a kept record,
+        it only appends or replaces them).
+        """
+        cur = self.current
+        assert self._loads is not None
+        hist = getattr(self._stepper, "history", None)
+        return LoopState(
+            t=float(self.t), n_steps=int(self.n_steps), q=self.q.copy(), qd=self.qd.copy(),
+            free=tuple(int(i) for i in self.partition.free), origin=self._origin.copy(),
+            qd_history=[(float(t), v.copy()) for t, v in self._qd_history],
+            qdd_ref=None if self._qdd_ref is None else self._qdd_ref.copy(),
+            added_mass=None if self._ma is None else self._ma.copy(),
+            current=cur, loads=self._loads,
+            integrator_history=None if hist is None else AB2History(
+                t=float(hist.t), qd=np.array(hist.qd, dtype=float),
+                qdd=np.array(hist.qdd, dtype=float)),
+            records=list(self.records),
+        )
+
+    def restore_state(self, state: LoopState) -> None:
+        """Continue from a :class:`LoopState` (instead of :meth:`start`); no hook is called.
+
+        The next :meth:`run` step is the one an uninterrupted loop would have taken. A
+        ``stale`` state (perturbed ``q``/``qd``) gets its current accelerations and control
+        forces re-solved at the new state with the held aerodynamic loads.
+        """
+        if state.q.shape != (self.system.n,) or state.qd.shape != (self.system.n,):
+            raise ValueError(f"state q/qd shapes {state.q.shape}/{state.qd.shape}: the system "
+                             f"has {self.system.n} coordinates")
+        self.partition = Partition.from_free(self.system.n, state.free)
+        self._p = np.asarray(self.partition.prescribed, dtype=np.intp)
+        self.t = float(state.t)
+        self.n_steps = int(state.n_steps)
+        self.q = np.array(state.q, dtype=float)
+        self.qd = np.array(state.qd, dtype=float)
+        self._origin = np.array(state.origin, dtype=float)
+        self._qd_history = [(float(t), np.array(v, dtype=float)) for t, v in state.qd_history]
+        self._qdd_ref = None if state.qdd_ref is None else np.array(state.qdd_ref, dtype=float)
+        self._ma = None if state.added_mass is None else np.array(state.added_mass, dtype=float)
+        self._loads = state.loads
+        self._current = state.current
+        self.records = list(state.records)
+        if isinstance(self._stepper, AdamsBashforth2):
+            h = state.integrator_history
+            self._stepper.history = None if h is None else AB2History(
+                t=float(h.t), qd=np.array(h.qd, dtype=float), qdd=np.array(h.qdd, dtype=float))
+        if state.stale:
+            if self._ma is not None and self.partition.free:
+                self._qdd_ref = self._velocity_rate()
+            sol, tau_extra = self._solve(self.t, self.q, self.qd, self._loads.tau)
+            self._current = replace(state.current, q=self.q.copy(), qd=self.qd.copy(),
+                                    qdd=sol.qdd.copy(), tau_extra=tau_extra,
+                                    tau_cont=sol.tau_cont.copy())
+            if self.records and self.records[-1].t == self.t:
+                self.records[-1] = self._current
 
     def add_hook(self, hook: Hook, every: int = 1) -> None:
         """Call ``hook(loop)`` after the start and after every ``every``-th step."""
@@ -249,8 +377,6 @@ class StepLoop:
         if isinstance(self._stepper, AdamsBashforth2):
             self._stepper.reset()
         self._origin = self._thorax_position()
-        if self._current is not None:
-            self._qdd_ref = self._current.qdd  # the prescribed accelerations at the release
         self._evaluate()
         if self.records and self.records[-1].t == self.t:
             self.records[-1] = self.current
@@ -325,10 +451,13 @@ class StepLoop:
     def _evaluate(self) -> None:
         loads = self._loads
         assert loads is not None
+        if not self._qd_history or self._qd_history[-1][0] < self.t:
+            self._qd_history = [*self._qd_history[-2:], (self.t, self.qd.copy())]
         if self.added_mass is not None and self.partition.free:
-            self._ma = self.added_mass.matrix(self.q)
-            if self._current is not None and self._current.t < self.t:
-                self._qdd_ref = self._current.qdd
+            self._qdd_ref = self._velocity_rate()
+            # M_a only matters with a qdd* (not at the start, where the vortex lattice has
+            # no influence matrix yet: free coordinates from the first instant)
+            self._ma = None if self._qdd_ref is None else self.added_mass.matrix(self.q)
         sol, tau_extra = self._solve(self.t, self.q, self.qd, loads.tau)
         self._current = StepRecord(
             t=self.t, q=self.q.copy(), qd=self.qd.copy(), qdd=sol.qdd.copy(),
@@ -336,6 +465,28 @@ class StepLoop:
             force=loads.force.copy(), moment=loads.moment.copy(),
             body_force=loads.body_force.copy(),
         )
+
+    def _velocity_rate(self) -> FloatArray | None:
+        """qdd* [1/s^2 units of q]: the backward difference of the last velocities.
+
+        It is the same difference (variable-step BDF2, first order with two samples) that the
+        vortex-lattice model applies to its circulation, whose acceleration-proportional part
+        (the air's added mass) thus sees exactly these accelerations: putting
+        ``M_a qdd*`` on the right and ``M_a qdd`` on the left cancels that lagged part and makes
+        the added mass implicit (see :mod:`papilio.simulate.added_mass`).
+        """
+        hist = self._qd_history
+        if len(hist) < 2:
+            return None
+        (t1, v1), (t0, v0) = hist[-2], hist[-1]
+        if len(hist) < 3:
+            return (v0 - v1) / (t0 - t1)
+        t2, v2 = hist[-3]
+        h1, h2 = t0 - t1, t1 - t2
+        a0 = (2.0 * h1 + h2) / (h1 * (h1 + h2))
+        a1 = -(h1 + h2) / (h1 * h2)
+        a2 = h1 / (h2 * (h1 + h2))
+        return a0 * v0 + a1 * v1 + a2 * v2
 
     def _acceleration(self, t: float, q: FloatArray, qd: FloatArray) -> FloatArray:
         """``qdd(t, q, qd)`` with the aerodynamic force held at its value of the step start."""

@@ -46,8 +46,8 @@ from papilio.dynamics import ButterflyModel, Partition
 from papilio.errors import DivergenceError
 from papilio.kinematics import nondimensional_numbers
 from papilio.kinematics.nondimensional import froude_number, reynolds_number
-from papilio.simulate.added_mass import AddedMassEstimate
-from papilio.simulate.aero_setup import build_aerodynamics, wing_lattice
+from papilio.simulate.added_mass import LatticeAddedMass
+from papilio.simulate.aero_setup import build_aerodynamics
 from papilio.simulate.coupling import WING_BODIES, AeroCoupling
 from papilio.simulate.loop import DivergenceLimits, StepLoop
 from papilio.simulate.motion import PrescribedMotion
@@ -56,6 +56,7 @@ from papilio.simulate.system import FullSystem
 
 if TYPE_CHECKING:
     from papilio.io.case import Case
+    from papilio.simulate.checkpoint import SimulationState
 
 #: Free coordinates of each mode, seed 001 coordinate order.
 FREE_COORDINATES: dict[str, tuple[int, ...]] = {
@@ -122,9 +123,7 @@ class Simulation:
         added = None
         if (a.model == "vlm" and a.added_mass_stabilization
                 and FREE_COORDINATES[case.mode]):
-            nodes = wing_lattice(b, a.n_chord, a.n_span, a.tip_chord_fraction)
-            added = AddedMassEstimate(self.system, {w: nodes for w in WING_BODIES},
-                                      case.flow.density)
+            added = LatticeAddedMass(self.system, aero, WING_BODIES)
         self.loop = StepLoop(self.system, self.coupling, self.motion,
                              Partition.from_free(15, first), case.dt,
                              integrator=case.time.integrator, limits=limits,
@@ -140,8 +139,17 @@ class Simulation:
             qd0[0], qd0[1], qd0[2] = (*self.case.initial_velocity, 0.0)
         return t0, q0, qd0
 
-    def run(self, progress: Progress | None = None) -> RunResult:
-        """Run the case; returns the dataset and the summary.
+    def run(self, progress: Progress | None = None,
+            on_flap: Callable[[Simulation], None] | None = None) -> RunResult:
+        """Run the case (or continue a restored one); returns the dataset and the summary.
+
+        Parameters
+        ----------
+        progress
+            ``progress(flap, n_flaps, t)`` after each completed flap.
+        on_flap
+            ``on_flap(sim)`` after each completed flap, after ``progress`` (e.g. to save a
+            checkpoint with :meth:`state`; ``sim.flaps_done`` counts the lead-in flaps).
 
         Raises
         ------
@@ -150,16 +158,23 @@ class Simulation:
         """
         case = self.case
         spf = case.time.steps_per_flap
-        start = _time.perf_counter()
-        t0, q0, qd0 = self.initial_state()
+        total = (self.lead_flaps + case.time.flaps) * spf
+        start = _time.perf_counter() - self.wall_s
         try:
-            self.loop.start(t0, q0, qd0)
-            for flap in range(-self.lead_flaps, case.time.flaps):
-                if flap == 0 and self.lead_flaps:
+            if not self.loop.started:
+                self.loop.start(*self.initial_state())
+            while self.loop.n_steps < total:
+                k = self.loop.n_steps // spf  # flaps done, lead-in included
+                self.loop.run((k + 1) * spf - self.loop.n_steps)
+                if self.lead_flaps and k + 1 == self.lead_flaps:
+                    # release at the end of the lead-in (the start of flap 0), before any
+                    # checkpoint of this instant
                     self.loop.release(Partition.from_free(15, FREE_COORDINATES[case.mode]))
-                self.loop.run(spf)
+                self.wall_s = _time.perf_counter() - start
                 if progress is not None:
-                    progress(flap + 1, case.time.flaps, self.loop.t)
+                    progress(k + 1 - self.lead_flaps, case.time.flaps, self.loop.t)
+                if on_flap is not None:
+                    on_flap(self)
         except DivergenceError as err:
             self.wall_s = _time.perf_counter() - start
             result = self.result(diverged=err.time)
@@ -168,6 +183,40 @@ class Simulation:
             raise
         self.wall_s = _time.perf_counter() - start
         return self.result()
+
+    @property
+    def flaps_done(self) -> int:
+        """Complete flaps run so far, the free-flight lead-in included."""
+        return self.loop.n_steps // self.case.time.steps_per_flap
+
+    def state(self, meta: dict[str, Any] | None = None) -> SimulationState:
+        """The saved state of the run at the current instant (a copy; see
+        :class:`papilio.simulate.checkpoint.SimulationState`).
+
+        Parameters
+        ----------
+        meta
+            Extra JSON-able values to keep with it (e.g. the VTK frames written).
+        """
+        from papilio.simulate.checkpoint import SimulationState
+
+        return SimulationState.capture(self, meta)
+
+    @classmethod
+    def from_state(cls, case: Case, state: SimulationState, aero: Any | None = None
+                   ) -> Simulation:
+        """A simulation of ``case`` that continues from ``state`` (:meth:`run` goes on).
+
+        Raises
+        ------
+        papilio.errors.ConfigError
+            If ``state`` was saved for a case that differs in anything but the number of
+            flaps (the message names the differing keys).
+        """
+        state.check_case(case)
+        sim = cls(case, aero=aero)
+        state.restore_into(sim)
+        return sim
 
     def attributes(self) -> dict[str, Any]:
         """Global attributes of the results dataset."""

@@ -90,9 +90,12 @@ def _coordinate(ds: Any, var: str, name: str) -> FloatArray:
     raise MissingData(f"{var} has no coordinate dimension")
 
 
-def _figure() -> Figure:
-    """A figure on its own Agg canvas: headless, and pyplot's global state is never touched."""
-    fig = Figure(figsize=FIGSIZE, dpi=DPI)
+def _figure(layout: str | None = "constrained") -> Figure:
+    """A figure on its own Agg canvas: headless, and pyplot's global state is never touched.
+
+    The constrained layout keeps twin-axis labels inside the fixed-size canvas.
+    """
+    fig = Figure(figsize=FIGSIZE, dpi=DPI, layout=layout)
     FigureCanvasAgg(fig)
     return fig
 
@@ -468,7 +471,7 @@ def plot_wings_and_wake(
     n = len(views)
     if not 1 <= n <= 4:
         raise ValueError(f"views: 1 to 4 needed, got {n}")
-    fig = _figure()
+    fig = _figure(layout=None)  # axes placed by hand below
     top = 0.93
     rects = {
         1: [(0.0, 0.0, 1.0, top)],
@@ -479,7 +482,8 @@ def plot_wings_and_wake(
     }[n]
     for view, rect in zip(views, rects, strict=True):
         ax = fig.add_axes(rect, projection="3d")
-        draw_snapshot(ax, snapshot, view=view, vertical_axis=vertical_axis, zoom=1.15)
+        zoom = 0.95 if view == "perspective" or not isinstance(view, str) else 1.15
+        draw_snapshot(ax, snapshot, view=view, vertical_axis=vertical_axis, zoom=zoom)
         ax.set_title(view if isinstance(view, str) else f"elev {view[0]}, azim {view[1]}",
                      fontsize="small", y=0.92)
     fig.suptitle(f"Wings and wake, t = {snapshot.time:.4g} s")

@@ -154,7 +154,7 @@ class SnapshotRecorder:
     body_shapes: Sequence[BodyShape] = ()
     rotation: ArrayLike | None = None
     snapshots: list[Snapshot] = field(default_factory=list)
-    _calls: int = 0
+    _calls: int = field(default=0, init=False, repr=False)
 
     def record(
         self,

@@ -16,6 +16,10 @@ __all__ = [
     "rectangular_planform",
 ]
 
-from papilio.aero.vlm.solver import VortexLatticeModel, VortexLatticeState  # noqa: E402
+from papilio.aero.vlm.solver import (  # noqa: E402
+    AddedMassOperator,
+    VortexLatticeModel,
+    VortexLatticeState,
+)
 
-__all__ += ["VortexLatticeModel", "VortexLatticeState"]
+__all__ += ["AddedMassOperator", "VortexLatticeModel", "VortexLatticeState"]

@@ -40,7 +40,7 @@ Time step ``t_{n-1} -> t_n``
 ``wake="none"`` is seed 000's lumped-vortex comparison model: no free vortices; behind each
 trailing-edge ring a steady semi-infinite trailing pair carrying the trailing-edge circulation
 (closed ``far_wake_length`` downstream, where it induces nothing measurable), laid along the
-relative wind at the trailing edge and renewed every step.
+free stream (the surface's chordwise axis in hover) and renewed every step.
 
 Frames: everything the solver stores or returns is in the inertial frame unless a docstring
 says otherwise.
@@ -118,6 +118,54 @@ class VortexLatticeState:
     previous_dt: float | None = None
 
 
+@dataclass(frozen=True)
+class AddedMassOperator:
+    """How the unsteady lattice loads answer surface accelerations (inertial frame).
+
+    With ``a_i`` the acceleration of collocation point i, the part of the unsteady panel force
+    that is proportional to the accelerations is
+
+        ``f_p = weights_p n_p [influence^-1 (n . a)]_p``, applied at ``force_points_p``.
+
+    For generalized coordinates with point Jacobians ``J``, rows ``U_c[i] = n_i . J(x_i)`` and
+    ``U_f[p] = n_p . J(x_p)`` give the generalized added mass
+    ``M_a = -U_f^T diag(weights) influence^-1 U_c`` (see :meth:`generalized`).
+
+    Attributes
+    ----------
+    influence
+        (P, P) influence matrix of the last solve [1/m] (all surfaces, wake columns included).
+    collocation, normals
+        (P, 3) collocation points [m] and unit normals.
+    force_points
+        (P, 3) panel centroids [m], where the unsteady force acts.
+    weights
+        (P,) density times panel area [kg/m].
+    offsets
+        (n_surfaces + 1,) panel index ranges of the surfaces.
+    """
+
+    influence: FloatArray
+    collocation: FloatArray
+    normals: FloatArray
+    force_points: FloatArray
+    weights: FloatArray
+    offsets: NDArray[np.int64]
+
+    def generalized(self, normal_jacobian_c: FloatArray, normal_jacobian_f: FloatArray
+                    ) -> FloatArray:
+        """``M_a = -U_f^T diag(weights) influence^-1 U_c`` [generalized mass units].
+
+        Parameters
+        ----------
+        normal_jacobian_c, normal_jacobian_f
+            (P, n) rows ``n . J`` at the collocation points and at the force points.
+        """
+        with _BLAS.limit(limits=1, user_api="blas"):
+            response = np.linalg.solve(self.influence, normal_jacobian_c)
+        return -normal_jacobian_f.T @ (self.weights[:, None] * response)
+
+
 class VortexLatticeModel(AerodynamicModel):
     """Unsteady vortex-ring panel method for any number of rigid lifting surfaces.
 
@@ -136,8 +184,13 @@ class VortexLatticeModel(AerodynamicModel):
         Wake rows older than this [s] are dropped (None keeps the whole wake). Seed 002
         compares half-period and one-period wakes.
     bound_core_radius
-        Core radius [m] of the bound segments; default 1% of the smallest mean panel chord
-        (changes the collocation-point velocities by < 1e-3 relative).
+        Core radius [m] of the bound segments; default 10% of the smallest mean panel chord.
+        It must be the same for every surface (coinciding segments of two surfaces, e.g. the
+        roots of two half-wings, then cancel exactly), and large enough that two wings passing
+        a few panel chords apart (a butterfly's at the top of its stroke) do not produce load
+        spikes: with 1% the tethered butterfly's lift jumped by 20 times its weight from one
+        step to the next there, and the free flight did not converge with the step. The
+        classical cases stay within their tolerances (steady lift slope 1.3% from Tuck's).
     wake_core_radius
         Core radius [m] of the wake segments; default 10% of the largest mean panel chord, so
         that wake filaments passing near a wing, or two wings that touch, give bounded
@@ -200,7 +253,7 @@ class VortexLatticeModel(AerodynamicModel):
             float(np.max(np.linalg.norm(s.nodes[-1] - s.nodes[0], axis=-1))) for s in self.surfaces
         ]
         self.bound_core_radius = (
-            0.01 * min(panel_chords) if bound_core_radius is None else float(bound_core_radius)
+            0.1 * min(panel_chords) if bound_core_radius is None else float(bound_core_radius)
         )
         self.wake_core_radius = (
             0.1 * max(panel_chords) if wake_core_radius is None else float(wake_core_radius)
@@ -214,6 +267,7 @@ class VortexLatticeModel(AerodynamicModel):
         self._self_influence = [self._surface_self_influence(s) for s in self.surfaces]
         self._state: VortexLatticeState | None = None
         self._placed: list[_Placed] = []
+        self._matrix: FloatArray | None = None
 
     # ------------------------------------------------------------------ interface
     @property
@@ -317,6 +371,38 @@ class VortexLatticeModel(AerodynamicModel):
             for s, p in zip(self.surfaces, self._placed, strict=True)
         ]
 
+    def added_mass_operator(self) -> AddedMassOperator:
+        """The discrete model's response to surface accelerations at the last step.
+
+        The circulation follows the collocation points' normal velocity through the influence
+        matrix, so the unsteady term ``rho dGamma/dt A n`` holds a part proportional to their
+        normal acceleration: the air's added mass as this lattice sees it. A caller coupling
+        the model to free bodies (explicitly, loads before accelerations) needs it to treat
+        that part implicitly; see :class:`AddedMassOperator`.
+        """
+        self._require_state()
+        if self._matrix is None:
+            raise RuntimeError("added_mass_operator() needs one step() first")
+        collocation = np.concatenate([p.collocation for p in self._placed])
+        normals = np.concatenate([p.normals for p in self._placed])
+        centroids = []
+        weights = []
+        for surface, placed in zip(self.surfaces, self._placed, strict=True):
+            corners = placed.kinematics.to_inertial(surface.nodes)
+            centroids.append(
+                0.25 * (corners[:-1, :-1] + corners[:-1, 1:] + corners[1:, :-1]
+                        + corners[1:, 1:]).reshape(-1, 3)
+            )
+            weights.append(self.density * surface.areas.reshape(-1))
+        return AddedMassOperator(
+            influence=self._matrix,
+            collocation=collocation,
+            normals=normals,
+            force_points=np.concatenate(centroids),
+            weights=np.concatenate(weights),
+            offsets=self._offsets.copy(),
+        )
+
     def induced_velocity(self, points: FloatArray, include_freestream: bool = True) -> FloatArray:
         """Air velocity [m/s] at arbitrary points (..., 3) [m], inertial frame.
 
@@ -398,14 +484,18 @@ class VortexLatticeModel(AerodynamicModel):
         return displacement
 
     def _steady_trailing_wake(self, te: FloatArray, kin: SurfaceKinematics) -> Wake:
-        """One ring row from the trailing edge far along the relative wind (lumped vortex)."""
-        relative_wind = self.freestream - kin.point_velocity(te)
-        speed = np.linalg.norm(relative_wind, axis=-1, keepdims=True)
-        chordwise = kin.rotation[:, 0]  # surface x axis: leading to trailing edge
-        direction = np.where(
-            speed > 1e-9, relative_wind / np.maximum(speed, 1e-300), chordwise[None, :]
-        )
-        far = te + self.far_wake_length * direction
+        """One ring row from the trailing edge far downstream (lumped vortex).
+
+        The trailing pairs follow the free stream, or the surface's chordwise axis when there
+        is none (hover). Laying them along each trailing-edge node's relative wind instead
+        swings them, 100 chords long, through the other wing of a flapping pair every stroke.
+        """
+        speed = float(np.linalg.norm(self.freestream))
+        if speed > 1e-12:
+            direction = self.freestream / speed
+        else:
+            direction = kin.rotation[:, 0]  # surface x axis: leading to trailing edge
+        far = te + self.far_wake_length * direction[None, :]
         return Wake(
             nodes=np.stack([te, far]),
             strengths=np.zeros((1, te.shape[0] - 1)),
@@ -465,6 +555,7 @@ class VortexLatticeModel(AerodynamicModel):
         rhs -= np.einsum("ji,ij->i", old_wake_velocity, all_normals)
         with _BLAS.limit(limits=1, user_api="blas"):
             gamma = np.linalg.solve(matrix, rhs)
+        self._matrix = matrix
         circulation = []
         for s, surface in enumerate(self.surfaces):
             g = gamma[self._offsets[s] : self._offsets[s + 1]].reshape(
