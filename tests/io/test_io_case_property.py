@@ -17,7 +17,8 @@ from papilio.errors import ConfigError
 from papilio.io.case import case_from_mapping
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
-BASES = {p.stem: tomllib.loads(p.read_text()) for p in sorted(CASES.glob("*.toml"))}
+BASES = {p.stem: tomllib.loads(p.read_text()) for p in sorted(CASES.glob("*.toml"))
+         if "mode" in tomllib.loads(p.read_text())}  # run cases (not the flyer's file)
 # sections a user may add that the case files leave out
 BASES["yokoyama2013_tethered"]["output"] = {"record_every": 1, "checkpoint_every_flaps": 1,
                                             "vtk_every_steps": 5}

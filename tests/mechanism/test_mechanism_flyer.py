@@ -35,10 +35,11 @@ def test_angular_velocity_matches_rotation_history() -> None:
             np.testing.assert_allclose(r0.angular_velocity, omega_fd, atol=1e-5 * 60.0)
         phi, _ = kin.flap(t)
         theta, _ = kin.pitch(t)
-        # undo the pitch, then the right wing's span direction -y_b is at elevation phi
+        # undo the pitch, then the right wing's span direction (+y of its surface frame,
+        # -y_b at zero flap) is at elevation phi
         span_b = (np.array([[np.cos(theta), 0, np.sin(theta)], [0, 1, 0],
                             [-np.sin(theta), 0, np.cos(theta)]]) @ kin.surfaces(t)[0].rotation
-                  ) @ np.array([0.0, -1.0, 0.0])
+                  ) @ np.array([0.0, 1.0, 0.0])
         assert np.arctan2(span_b[2], -span_b[1]) == pytest.approx(phi, abs=1e-12)
 
 
@@ -93,6 +94,20 @@ def test_unknown_aero_model() -> None:
     cfg = FlyerConfig()
     with pytest.raises(ConfigError, match="aero"):
         make_aero_model("cfd", wing_surfaces(cfg.wing), 1.225, np.zeros(3))
+
+
+def test_surface_frames_follow_the_lattice_convention() -> None:
+    """Each wing's surface x runs from the leading to the trailing edge and z is its normal
+    (what the panel method's hover wake assumes); in the inertial frame at t = 0 (level
+    body, 5 deg pitch) the chord points backward (-x_I) and the normals up (1e-12)."""
+    cfg = FlyerConfig()
+    kin = flyer_kinematics(cfg)
+    for surf, ks in zip(wing_surfaces(cfg.wing), kin.surfaces(0.0), strict=True):
+        chord = surf.nodes[-1, 0] - surf.nodes[0, 0]
+        assert chord[0] > 0.0 and abs(chord[1]) < 1e-12 and abs(chord[2]) < 1e-12
+        np.testing.assert_allclose(surf.normals[..., 2], 1.0, atol=1e-12)
+        assert (ks.rotation @ chord)[0] < 0.0
+        assert (ks.rotation @ np.array([0.0, 0.0, 1.0]))[2] > 0.9
 
 
 def test_wing_area_matches_aspect_ratio() -> None:

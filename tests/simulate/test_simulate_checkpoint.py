@@ -197,3 +197,33 @@ def test_simulate_progress_lines_and_quiet(tmp_path: Path, capsys, no_figures) -
                    "papilio run: flap 2/2 done, t = 0.22400 s"]
     assert main(["run", str(case), "--out", str(tmp_path / "b"), "--quiet"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_simulate_progress_bar_on_a_terminal(tmp_path: Path, capsys, monkeypatch,
+                                             no_figures) -> None:
+    import sys
+
+    qs = TINY.replace('model = "vlm"', 'model = "quasi_steady"').replace('wake = "{wake}"\n', "")
+    case = tmp_path / "qs.toml"
+    case.write_text(qs.format(mode="tethered", traj="fixed", n_span=3, flaps=2)
+                    .replace("max_wake_age_periods = 1.0\n", ""))
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    assert main(["run", str(case), "--out", str(tmp_path / "a")]) == 0
+    err = capsys.readouterr().err
+    assert "2/2" in err and "flap" in err and "papilio run: flap" not in err  # tqdm, not lines
+
+
+def test_simulate_demo_extras_files(tmp_path: Path) -> None:
+    from papilio.commands.demo import DemoExtras
+
+    sim = Simulation(_small_case(wake="rigid"))
+    extras = DemoExtras(frame_every=4, tracer_points=4, plane_shape=(8, 6))
+    extras.install(sim)
+    sim.run()
+    files = [Path(f) for f in extras.finish(sim, tmp_path)]
+    names = {f.name for f in files}
+    assert names >= {"flow_plane.vti", "flow_plane.png", "tracers.png", "tracers.vtp"}
+    assert names & {"flap.mp4", "flap.gif"}
+    assert all(f.stat().st_size > 0 for f in files)
+    assert len(extras.frames) == 12 // 4 + 1  # the last flap's frames
+    assert extras.summary["demo_extras_s"] > 0

@@ -28,4 +28,7 @@ def test_simulate_symmetric_15dof_equals_7dof(butterfly_b, kinematics_b, aero) -
     np.testing.assert_allclose(q15, q7, rtol=0, atol=tol)
     f15 = np.array([r.force for r in full.records])
     f7 = np.array([r.force for r in lon.records])
-    np.testing.assert_allclose(f15, f7, rtol=0, atol=tol * np.abs(f15).max())
+    # forces: measured 2.3e-8 of the largest for the vortex lattice (the symmetric free wake
+    # amplifies round-off, ~1e3 per flap); 1e-7 leaves room, far below any physical effect
+    force_tol = 1e-12 if aero == "quasi_steady" else 1e-7
+    np.testing.assert_allclose(f15, f7, rtol=0, atol=force_tol * np.abs(f15).max())

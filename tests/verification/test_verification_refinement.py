@@ -18,9 +18,9 @@ def _indicial_error_at_two_semichords(n_chord: int) -> float:
 
 def test_indicial_lift_error_shrinks_with_refinement() -> None:
     errors = [_indicial_error_at_two_semichords(n) for n in (4, 8, 16)]
-    # Measured: 2.09%, 1.94%, 1.76% (and 1.76% for 32 panels; Jones' fit itself is 0.6% below
+    # Measured: 2.91%, 2.52%, 2.16% (and 2.03% for 32 panels; Jones' fit itself is 0.6% below
     # the exact Wagner function at s = 2). The start-up error decays slowly and levels off near
-    # 1.2% of the exact function: the first wake rows carry the singular starting vortex, and
+    # 1.4% of the exact function: the first wake rows carry the singular starting vortex, and
     # the cores scale with the panels. Refining must never make it worse and must gain 10%
     # from 4 to 16 panels.
     assert errors[0] >= errors[1] >= errors[2]
@@ -32,6 +32,6 @@ def test_plunge_lift_error_shrinks_with_refinement() -> None:
     for n_chord in (4, 8, 16):
         res = harmonic_plunge(0.5, n_chord=n_chord)
         errors.append(abs(res.lift - res.lift_theory) / abs(res.lift_theory))
-    # Measured: 14.0%, 7.2%, 4.1%: first order in the panel size (U dt tied to it)
+    # Measured: 13.7%, 7.1%, 4.2%: first order in the panel size (U dt tied to it)
     assert errors[0] > errors[1] > errors[2]
     assert errors[1] < 0.6 * errors[0] and errors[2] < 0.6 * errors[1]

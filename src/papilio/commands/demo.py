@@ -2,10 +2,10 @@
 
 Seed 001 Sec. IV: two prescribed flaps (thorax on the documented default trajectory, the wake
 building up), release at the start of a downstroke (``tau_cont1 = 0``), five free flaps, AB2
-at the aerodynamic step. Vortex lattice with the **rigid** wake (the free wake is being
-hardened by the lead: it blew up in our runs), 4 x 8 panels per wing, 80 steps per flap, wake
-kept 2 flaps. The free butterfly is longitudinally unstable (seed 001); if it tumbles beyond
-the divergence limits the demo keeps the results up to then and says so (exit code 0).
+at the aerodynamic step. Vortex lattice with the free (rolling-up) wake, 4 x 8 panels per wing,
+80 steps per flap, wake kept 2 flaps. The free butterfly is longitudinally unstable (seed 001);
+if it tumbles beyond the divergence limits the demo keeps the results up to then and says so
+(exit code 0).
 Writes what ``papilio run`` writes (``DIR/results.nc``, checkpoint, VTK frames in ``DIR/vtk/``,
 figures with the 3D view of wings and wake) plus ``DIR/summary.json`` and the demo's extras
 (:class:`DemoExtras`): an animation of the last flap (``DIR/flap.mp4``, a GIF if ffmpeg is
@@ -61,7 +61,7 @@ def demo_case(flaps: int = DEMO_FLAPS):  # noqa: ANN201 - papilio.io.case.Case
         })
     nc, ns = DEMO_PANELS
     case = replace(case, name="demo_" + case.name,
-                   aerodynamics=replace(case.aerodynamics, model="vlm", wake="rigid",
+                   aerodynamics=replace(case.aerodynamics, model="vlm", wake="free",
                                         n_chord=nc, n_span=ns, max_wake_age_periods=2.0))
     return case.with_time(steps_per_flap=DEMO_STEPS_PER_FLAP).with_flaps(flaps)
 
@@ -81,7 +81,7 @@ class DemoExtras:
         Points of the flow plane along lab x and y.
     """
 
-    def __init__(self, frame_every: int = 4, tracer_points: int = 12, tracer_every: int = 2,
+    def __init__(self, frame_every: int = 5, tracer_points: int = 12, tracer_every: int = 2,
                  plane_shape: tuple[int, int] = (56, 40)) -> None:
         self.frame_every = int(frame_every)
         self.tracer_every = int(tracer_every)

@@ -223,6 +223,15 @@ def format_summary(summary: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def divergence_line(err: DivergenceError) -> str:
+    """``"the run diverged at t = ... s: why"`` (one line) of a :class:`DivergenceError`."""
+    import re
+
+    why = re.sub(r"^t = [^:]*s: ", "", " ".join(str(err).split()))
+    when = "" if err.time is None else f" at t = {err.time:.6g} s"
+    return f"the run diverged{when}: {why}"
+
+
 def group_files(paths: Sequence[str]) -> list[str]:
     """File paths with numbered series (``wings_000000.vtp`` ...) folded into one line."""
     import re
@@ -310,8 +319,8 @@ def execute(case: Any, out: Path, as_json: bool, quiet: bool,
         if summary_file:
             (out / summary_file).write_text(json.dumps(summary, indent=2) + "\n")
         if not divergence_ok:
-            raise DivergenceError(f"the run diverged at t = {err.time:.6g} s: {err} (results "
-                                  f"up to then in {results})", time=err.time) from None
+            raise DivergenceError(f"{divergence_line(err)} (results up to then in {results})",
+                                  time=err.time) from None
         print(f"papilio: the run diverged: {err}", file=sys.stderr)
         print(json.dumps(summary) if as_json else format_summary(summary))
         return 0

@@ -320,11 +320,14 @@ def wing_planform(semi_span: float, aspect_ratio: float) -> tuple[Planform, floa
 
 
 def wing_surfaces(cfg: WingConfig) -> list[LiftingSurface]:
-    """Right and left wing surfaces, nodes in the body frame at zero flap [m].
+    """Right and left wing surfaces, nodes in each wing's own surface frame [m].
 
-    Right wing along -y_b, left along +y_b, roots ``root_offset_m`` from the hinge axis;
-    chord from the leading edge at ``x_b = pivot_chord_fraction * c_root`` backwards;
-    normals +z_b.
+    The surface frame follows the lattice convention (x from the leading to the trailing
+    edge, z the normal; the panel method lays its hover lumped-vortex wake along +x): it is
+    the body frame turned by pi about z_b (``R_bs = diag(-1, -1, 1)``, applied by
+    :meth:`FlyerKinematics.surfaces`). In body axes at zero flap the right wing lies along
+    -y_b and the left along +y_b, roots ``root_offset_m`` from the hinge axis, chord from the
+    leading edge at ``x_b = pivot_chord_fraction * c_root`` backwards, normals +z_b.
     """
     planform, c_root = wing_planform(cfg.semi_span_m, cfg.aspect_ratio)
     nodes = mesh_planform(planform, cfg.n_chord, cfg.n_span, spacing="uniform")
@@ -333,7 +336,15 @@ def wing_surfaces(cfg: WingConfig) -> list[LiftingSurface]:
     right[..., 0] = x_le - nodes[..., 0]  # rotation by pi about z_b: x -> -x, y -> -y
     right[..., 1] = -nodes[..., 1] - cfg.root_offset_m
     left = mirror_nodes(right, axis=1)
-    return [LiftingSurface(right, name="right_wing"), LiftingSurface(left, name="left_wing")]
+    # body-frame nodes -> surface frame (R_bs is its own inverse and transpose)
+    return [
+        LiftingSurface(right @ _R_BS, name="right_wing"),
+        LiftingSurface(left @ _R_BS, name="left_wing"),
+    ]
+
+
+#: Surface frame -> body frame at zero flap: a half turn about z_b (see :func:`wing_surfaces`).
+_R_BS = np.diag([-1.0, -1.0, 1.0])
 
 
 def _rot_x(a: float) -> FloatArray:
@@ -434,7 +445,7 @@ class FlyerKinematics:
         x_b = r_ib[:, 0]
         out = []
         for side in (1.0, -1.0):  # right wing flaps by R_x(-phi), left by R_x(+phi)
-            rot = r_ib @ _rot_x(-side * phi)
+            rot = r_ib @ _rot_x(-side * phi) @ _R_BS
             omega = w_body - side * phi_dot * x_b
             out.append(SurfaceKinematics(pos, rot, vel.copy(), omega))
         return out

@@ -7,8 +7,10 @@
 - :mod:`~papilio.simulate.results`: the results dataset (``results.nc``).
 - :mod:`~papilio.simulate.runs`: tethered / prescribed / free-flight / attitude-prescribed runs.
 - :mod:`~papilio.simulate.null`: the aerodynamics-off model.
+- :mod:`~papilio.simulate.checkpoint`: saved states (checkpoints, resume, perturbed restarts).
 """
 
+from papilio.simulate.checkpoint import SimulationState
 from papilio.simulate.coupling import WING_BODIES, AeroCoupling, CoupledLoads
 from papilio.simulate.loop import DivergenceLimits, StepLoop, StepRecord
 from papilio.simulate.motion import PrescribedMotion, ThoraxTrajectory, seed001_default_trajectory
@@ -35,6 +37,7 @@ __all__ = [
     "PrescribedMotion",
     "RunResult",
     "Simulation",
+    "SimulationState",
     "StepLoop",
     "StepRecord",
     "ThoraxTrajectory",

@@ -29,6 +29,8 @@ From Python::
     sim.loop.add_hook(lambda loop: print(loop.t), every=10)   # e.g. VTK frames
     result = sim.run()                  # RunResult(dataset, summary)
     sim.aero                            # the aerodynamics model (VortexLatticeModel, ...)
+    state = sim.state(); state.save("out/x/checkpoint.npz")     # papilio.simulate.checkpoint
+    Simulation.from_state(case, SimulationState.load("out/x/checkpoint.npz")).run()
 """
 
 from __future__ import annotations
@@ -206,6 +208,21 @@ class Simulation:
     def from_state(cls, case: Case, state: SimulationState, aero: Any | None = None
                    ) -> Simulation:
         """A simulation of ``case`` that continues from ``state`` (:meth:`run` goes on).
+
+        Parameters
+        ----------
+        case
+            The case the state was saved from (``time.flaps`` may be larger).
+        state
+            A saved state (:meth:`state`, ``SimulationState.load``, or ``.perturbed(...)``);
+            it is not changed (the simulation works on copies).
+        aero
+            An aerodynamics model to use instead of the case's (same kind and mesh).
+
+        Returns
+        -------
+        Simulation
+            Ready to :meth:`run` to the end of the case.
 
         Raises
         ------

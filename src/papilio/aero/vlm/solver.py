@@ -184,13 +184,21 @@ class VortexLatticeModel(AerodynamicModel):
         Wake rows older than this [s] are dropped (None keeps the whole wake). Seed 002
         compares half-period and one-period wakes.
     bound_core_radius
-        Core radius [m] of the bound segments; default 10% of the smallest mean panel chord.
-        It must be the same for every surface (coinciding segments of two surfaces, e.g. the
-        roots of two half-wings, then cancel exactly), and large enough that two wings passing
-        a few panel chords apart (a butterfly's at the top of its stroke) do not produce load
-        spikes: with 1% the tethered butterfly's lift jumped by 20 times its weight from one
-        step to the next there, and the free flight did not converge with the step. The
-        classical cases stay within their tolerances (steady lift slope 1.3% from Tuck's).
+        Core radius [m] of the bound segments as a surface sees its own lattice; default 1% of
+        the smallest mean panel chord. It must stay small against the smallest panels: a
+        butterfly wing closes to a point at its tip, and a core of 10% of the *mean* panel
+        chord there swamps the tip rings' own induction (near-singular rows, a free wake that
+        blew up within a tenth of a flap).
+    interaction_core_radius
+        Core radius [m] with which a surface sees *another* surface's bound segments (and the
+        other's newest wake ring); default 10% of the smallest mean panel chord. Two wings that
+        pass a few panel chords apart (a butterfly's at the top of its stroke) then give no
+        load spikes: with the bound core there, the tethered butterfly's lift jumped by 20
+        times its weight from one step to the next and its free flight did not converge with
+        the step. Surfaces that share an edge (two half-wings meeting at a root) see each
+        other's coinciding root segments with this core and their own with the bound core;
+        the classical cases stay well within tolerance (the mirror pair stays symmetric to
+        round-off).
     wake_core_radius
         Core radius [m] of the wake segments; default 10% of the largest mean panel chord, so
         that wake filaments passing near a wing, or two wings that touch, give bounded
@@ -220,6 +228,7 @@ class VortexLatticeModel(AerodynamicModel):
         max_wake_age: float | None = None,
         bound_core_radius: float | None = None,
         wake_core_radius: float | None = None,
+        interaction_core_radius: float | None = None,
         far_wake_length: float | None = None,
         shed_fraction: float = 0.25,
         core_growth: float | None = None,
@@ -253,7 +262,12 @@ class VortexLatticeModel(AerodynamicModel):
             float(np.max(np.linalg.norm(s.nodes[-1] - s.nodes[0], axis=-1))) for s in self.surfaces
         ]
         self.bound_core_radius = (
-            0.1 * min(panel_chords) if bound_core_radius is None else float(bound_core_radius)
+            0.01 * min(panel_chords) if bound_core_radius is None else float(bound_core_radius)
+        )
+        self.interaction_core_radius = max(
+            self.bound_core_radius,
+            0.1 * min(panel_chords)
+            if interaction_core_radius is None else float(interaction_core_radius),
         )
         self.wake_core_radius = (
             0.1 * max(panel_chords) if wake_core_radius is None else float(wake_core_radius)
@@ -507,6 +521,7 @@ class VortexLatticeModel(AerodynamicModel):
         matrix = np.empty((n_total, n_total))
         rhs = np.empty(n_total)
         core_sq = self.bound_core_radius**2
+        cross_sq = self.interaction_core_radius**2
         for r, placed_r in enumerate(self._placed):
             rows = slice(self._offsets[r], self._offsets[r + 1])
             for s, placed_s in enumerate(self._placed):
@@ -516,7 +531,7 @@ class VortexLatticeModel(AerodynamicModel):
                 else:
                     ring_normal_influence(
                         placed_r.collocation, placed_r.normals, placed_s.ring_nodes,
-                        np.full(placed_s.ring_nodes.shape[0], core_sq), matrix[rows, cols],
+                        np.full(placed_s.ring_nodes.shape[0], cross_sq), matrix[rows, cols],
                     )
             kin = placed_r.kinematics
             onset = self.freestream - kin.point_velocity(placed_r.collocation)
@@ -535,10 +550,16 @@ class VortexLatticeModel(AerodynamicModel):
             wake_cores = self._wake_row_cores(wake)
             # the newest wake ring's leading segment lies on the bound trailing-edge segment:
             # it takes the bound core so that the two cancel exactly (equal strengths)
-            newest_cores = np.array([core_sq, wake_cores[1]])
+            # (its own surface sees it with the bound core; others with the interaction core)
+            newest_nodes = np.ascontiguousarray(wake.nodes[:2])
             ring_normal_influence(
-                all_colloc, all_normals, np.ascontiguousarray(wake.nodes[:2]), newest_cores,
-                newest,
+                all_colloc, all_normals, newest_nodes,
+                np.array([cross_sq, max(cross_sq, wake_cores[1])]), newest,
+            )
+            own = slice(self._offsets[s], self._offsets[s + 1])
+            ring_normal_influence(
+                self._placed[s].collocation, self._placed[s].normals, newest_nodes,
+                np.array([core_sq, wake_cores[1]]), newest[own],
             )
             te_cols = self._offsets[s] + (surface.n_chord - 1) * surface.n_span + np.arange(
                 surface.n_span
@@ -584,41 +605,41 @@ class VortexLatticeModel(AerodynamicModel):
         return self.wake_core_radius**2 + self.core_growth * wake.ages
 
     def _add_lattice_velocity(
-        self, targets: FloatArray, s: int, circulation: FloatArray, out: FloatArray,
-        wake_targets: FloatArray | None = None, wake_out: FloatArray | None = None,
+        self, targets: FloatArray, s: int, circulation: FloatArray, out: FloatArray
     ) -> None:
-        """Velocity induced by surface s and its wake at ``targets`` (and ``wake_targets``).
-
-        Wake nodes (``wake_targets``) see every segment, bound ones included, through the wake
-        core: a wing that cuts through its wake (hover, wings meeting at the top of a stroke)
-        then moves the wake's nodes with bounded velocities instead of flinging them away.
-        """
+        """Add the velocity induced by surface s and its wake at ``targets`` (3, M) to out."""
         nodes, span, chord, cores = self._combined_lattice(s, circulation)
         lattice_velocities(targets, nodes, span, chord, cores, out)
-        if wake_targets is not None and wake_out is not None:
-            wake_cores = np.maximum(cores, self.wake_core_radius**2)
-            lattice_velocities(wake_targets, nodes, span, chord, wake_cores, wake_out)
 
     def _flow_velocities(
         self, state: VortexLatticeState
     ) -> tuple[list[tuple[FloatArray, FloatArray]], list[FloatArray]]:
         """Induced velocity at every bound segment midpoint and, for a free wake, wake node."""
-        pieces: list[FloatArray] = []
+        surface_targets: list[FloatArray] = []
         for placed in self._placed:
             span_mid, _, chord_mid, _ = segment_midpoints_and_vectors(placed.ring_nodes)
-            pieces += [span_mid.reshape(-1, 3), chord_mid.reshape(-1, 3)]
-        targets = np.ascontiguousarray(np.concatenate(pieces).T)
-        induced = np.zeros_like(targets)
+            surface_targets.append(np.ascontiguousarray(
+                np.concatenate([span_mid.reshape(-1, 3), chord_mid.reshape(-1, 3)]).T
+            ))
+        surface_induced = [np.zeros_like(t) for t in surface_targets]
         wake_targets = wake_induced = None
         if self.wake_model == "free":
             wake_targets = np.ascontiguousarray(
                 np.concatenate([w.nodes.reshape(-1, 3) for w in state.wakes]).T
             )
             wake_induced = np.zeros_like(wake_targets)
+        cross_sq = self.interaction_core_radius**2
         for s in range(self.n_surfaces):
-            self._add_lattice_velocity(
-                targets, s, state.circulation[s], induced, wake_targets, wake_induced
-            )
+            nodes, span, chord, cores = self._combined_lattice(s, state.circulation[s])
+            for r, targets in enumerate(surface_targets):
+                # a surface sees another's lattice through the interaction core
+                row_cores = cores if r == s else np.maximum(cores, cross_sq)
+                lattice_velocities(targets, nodes, span, chord, row_cores, surface_induced[r])
+            if wake_targets is not None and wake_induced is not None:
+                # wake nodes see every segment, bound ones included, through the wake core
+                wake_cores = np.maximum(cores, max(self.wake_core_radius**2, cross_sq))
+                lattice_velocities(wake_targets, nodes, span, chord, wake_cores, wake_induced)
+        induced = np.concatenate(surface_induced, axis=1)
         if wake_induced is not None:
             induced = np.concatenate([induced, wake_induced], axis=1)
         induced = induced.T

@@ -1,0 +1,50 @@
+"""Free flight coupled to the vortex lattice converges as the step is refined.
+
+The thorax is free after one prescribed flap; the aerodynamic loads are the panel method's
+(rigid wake, a small 2 x 4 mesh per wing so that four step sizes run in seconds). The
+explicit coupling with its added-mass treatment is first order in the step (the quasi-steady
+runs are second order, see test_simulate_*): here it must converge, i.e. successive
+differences of the thorax state must shrink.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from papilio.io.case import load_case
+from papilio.simulate import Simulation
+
+STEPS_PER_FLAP = (25, 50, 100, 200)
+
+
+@pytest.fixture(scope="module")
+def thorax_states() -> dict[int, np.ndarray]:
+    states = {}
+    for spf in STEPS_PER_FLAP:
+        case = load_case("cases/yokoyama2013_free_flight.toml").with_flaps(1)
+        case = case.with_time(steps_per_flap=spf)
+        case = dataclasses.replace(
+            case,
+            aerodynamics=dataclasses.replace(case.aerodynamics, wake="rigid", n_chord=2,
+                                             n_span=4),
+            free_flight=dataclasses.replace(case.free_flight, prescribed_flaps=1),
+        )
+        ds = Simulation(case).run().dataset
+        t = ds.time.values
+        rows = [int(np.argmin(np.abs(t - f * case.period))) for f in (0.25, 0.5)]
+        # x_t, y_t [m] and the pitch theta_t [rad] a quarter and half a flap after release
+        states[spf] = ds.q.values[rows][:, [0, 1, 4]]
+    return states
+
+
+def test_free_flight_with_panel_loads_converges_with_the_step(thorax_states) -> None:
+    diffs = [
+        np.abs(thorax_states[a] - thorax_states[b]).max(axis=0)
+        for a, b in zip(STEPS_PER_FLAP[:-1], STEPS_PER_FLAP[1:], strict=True)
+    ]
+    # measured: theta_t 0.041, 0.021, 0.0007 rad; x_t, y_t 1.5e-3 -> 1e-4..2.5e-4 m
+    for coarse, medium, fine in zip(*diffs, strict=True):
+        assert coarse > medium > fine
+    assert np.all(diffs[-1] < 0.25 * diffs[0])
+    assert diffs[-1][2] < 0.01  # pitch within 0.01 rad between the two finest steps
