@@ -209,6 +209,17 @@ class VortexLatticeModel(AerodynamicModel):
     shed_fraction
         Where the newest shed row is placed, as a fraction of the way from the trailing edge to
         where the flow carried the previous trailing-edge nodes (0 < f <= 1); default 0.25.
+    sharp_wake_chords, sharp_wake_rows, aged_wake_core_radius
+        Wake rows younger than the time the free stream needs to travel ``sharp_wake_chords``
+        mean chords (default 0.75; in hover, without a free stream: the newest
+        ``sharp_wake_rows`` rows, default 6) keep the cores above; older rows have a core of at
+        least ``aged_wake_core_radius`` [m] (default: the smallest mean panel chord). The
+        window is a physical age, so refining the step does not change the model. The
+        start-up and Kutta-region accuracy rests on the newest rows; a wing that
+        sweeps through older wake (a butterfly's upstroke through its downstroke wake at
+        St ~ 2, seed 001's tethered individual A) must not see filaments thinner than its
+        panels: there the lift jumped between steps until it reached 1e4 N. With the floor the
+        classical cases stay within tolerance (Wagner at s = 2: 2.7%).
     core_growth
         Growth rate [m^2/s] of the wake cores' squared radius with age:
         ``rc(age)^2 = wake_core_radius^2 + core_growth * age`` (Lamb-Oseen diffusion,
@@ -232,6 +243,9 @@ class VortexLatticeModel(AerodynamicModel):
         far_wake_length: float | None = None,
         shed_fraction: float = 0.25,
         core_growth: float | None = None,
+        sharp_wake_chords: float = 0.75,
+        sharp_wake_rows: int = 6,
+        aged_wake_core_radius: float | None = None,
     ) -> None:
         if not surfaces:
             raise ConfigError("surfaces: at least one lifting surface is needed")
@@ -275,6 +289,29 @@ class VortexLatticeModel(AerodynamicModel):
         if self.bound_core_radius < 0 or self.wake_core_radius < 0:
             raise ConfigError("core radii: must be >= 0 m")
         self.far_wake_length = 100.0 * max(chords) if far_wake_length is None else far_wake_length
+        if isinstance(sharp_wake_rows, bool) or int(sharp_wake_rows) != sharp_wake_rows or (
+            sharp_wake_rows < 1
+        ):
+            raise ConfigError(f"sharp_wake_rows = {sharp_wake_rows!r}: must be an integer >= 1")
+        self.sharp_wake_rows = int(sharp_wake_rows)
+        if not sharp_wake_chords > 0:
+            raise ConfigError(f"sharp_wake_chords = {sharp_wake_chords!r}: must be > 0")
+        self.sharp_wake_chords = float(sharp_wake_chords)
+        speed = float(np.linalg.norm(self.freestream))
+        spans = [float(np.linalg.norm(sf.nodes[0, -1] - sf.nodes[0, 0])) for sf in self.surfaces]
+        mean_chord = float(np.mean([
+            sf.area / max(span, 1e-300) for sf, span in zip(self.surfaces, spans, strict=True)
+        ]))
+        self._sharp_wake_age = (
+            self.sharp_wake_chords * mean_chord / speed if speed > 1e-12 else None
+        )
+        self.aged_wake_core_radius = (
+            min(panel_chords) if aged_wake_core_radius is None else float(aged_wake_core_radius)
+        )
+        if not self.aged_wake_core_radius >= 0:
+            raise ConfigError(
+                f"aged_wake_core_radius = {aged_wake_core_radius!r}: must be >= 0 m"
+            )
         # Panel offsets of each surface in the global unknown vector.
         sizes = [s.n_panels for s in self.surfaces]
         self._offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
@@ -601,8 +638,18 @@ class VortexLatticeModel(AerodynamicModel):
         return np.ascontiguousarray(np.moveaxis(nodes, -1, 0)), span, chord, cores
 
     def _wake_row_cores(self, wake: Wake) -> FloatArray:
-        """Squared core radius [m^2] of each wake node row, growing with the row's age."""
-        return self.wake_core_radius**2 + self.core_growth * wake.ages
+        """Squared core radius [m^2] of each wake node row.
+
+        It grows with the row's age; beyond the newest :attr:`sharp_wake_rows` rows it is at
+        least :attr:`aged_wake_core_radius`.
+        """
+        cores = self.wake_core_radius**2 + self.core_growth * wake.ages
+        if self._sharp_wake_age is not None:
+            aged = wake.ages > self._sharp_wake_age
+        else:  # hover: no convective time scale, count shed rows
+            aged = np.arange(cores.shape[0]) > self.sharp_wake_rows
+        cores[aged] = np.maximum(cores[aged], self.aged_wake_core_radius**2)
+        return cores
 
     def _add_lattice_velocity(
         self, targets: FloatArray, s: int, circulation: FloatArray, out: FloatArray
