@@ -321,7 +321,9 @@ def execute(case: Any, out: Path, as_json: bool, quiet: bool,
         if not divergence_ok:
             raise DivergenceError(f"{divergence_line(err)} (results up to then in {results})",
                                   time=err.time) from None
-        print(f"papilio: the run diverged: {err}", file=sys.stderr)
+        print(f"papilio: the free flight stopped at the run's limits, {err}; the results up "
+              f"to then are kept in {out} (a free butterfly is unstable: seed 001 Sec. IV)",
+              file=sys.stderr)
         print(json.dumps(summary) if as_json else format_summary(summary))
         return 0
     close()

@@ -134,6 +134,10 @@ class AeroConfig:
     added_mass_stabilization
         Stabilize the free coordinates against the vortex lattice's added mass
         (:mod:`papilio.simulate.added_mass`); used with ``model = "vlm"`` only.
+    wake_eddy_viscosity_factor
+        Eddy-viscosity factor delta of the free wake's vortex cores (vortex lattice): the
+        squared core radius grows as ``4 alpha delta nu t`` with ``nu`` the air's kinematic
+        viscosity (see :class:`papilio.aero.vlm.VortexLatticeModel`, ``core_growth``).
     """
 
     model: str = "vlm"
@@ -145,6 +149,7 @@ class AeroConfig:
     added_mass: bool = False
     rotational: bool = False
     added_mass_stabilization: bool = True
+    wake_eddy_viscosity_factor: float = 10.0
 
 
 @dataclass(frozen=True)
@@ -486,7 +491,7 @@ def _aero(table: Mapping[str, Any]) -> AeroConfig:
     p = "aerodynamics"
     v.check_keys(table, p, [], ["model", "wake", "n_chord", "n_span", "max_wake_age_periods",
                                 "tip_chord_fraction", "added_mass", "rotational",
-                                "added_mass_stabilization"])
+                                "added_mass_stabilization", "wake_eddy_viscosity_factor"])
     d = AeroConfig()
     model = _choice(table, p, "model", d.model, AERO_MODELS)
     wake = _choice(table, p, "wake", d.wake, WAKE_MODELS)
@@ -507,6 +512,9 @@ def _aero(table: Mapping[str, Any]) -> AeroConfig:
                                   nonnegative=True, upper=0.2),
         added_mass_stabilization=(v.get_bool(table, p, "added_mass_stabilization")
                                   if "added_mass_stabilization" in table else True),
+        wake_eddy_viscosity_factor=_float(table, p, "wake_eddy_viscosity_factor",
+                                          d.wake_eddy_viscosity_factor, nonnegative=True,
+                                          upper=1e4),
         **flags,
     )
 

@@ -110,6 +110,10 @@ class Simulation:
             options: dict[str, Any] = {}
             if a.model == "quasi_steady":
                 options = {"added_mass": a.added_mass, "rotational": a.rotational}
+            elif a.model == "vlm":
+                # Lamb-Oseen core growth 4 alpha delta nu with the case's air
+                options = {"core_growth": 4.0 * 1.25643 * a.wake_eddy_viscosity_factor
+                           * case.flow.kinematic_viscosity}
             aero = build_aerodynamics(b, a.model, case.flow.density, freestream,
                                       n_chord=a.n_chord, n_span=a.n_span, wake=a.wake,
                                       max_wake_age=age, tip_chord_fraction=a.tip_chord_fraction,
