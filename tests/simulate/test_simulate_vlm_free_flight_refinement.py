@@ -43,7 +43,7 @@ def test_free_flight_with_panel_loads_converges_with_the_step(thorax_states) -> 
         np.abs(thorax_states[a] - thorax_states[b]).max(axis=0)
         for a, b in zip(STEPS_PER_FLAP[:-1], STEPS_PER_FLAP[1:], strict=True)
     ]
-    # measured: theta_t 0.041, 0.021, 0.0007 rad; x_t, y_t 1.5e-3 -> 1e-4..2.5e-4 m
+    # measured: theta_t 0.059, 0.017, 0.0041 rad; y_t 1.6e-3, 7.6e-4, 1.2e-4 m
     for coarse, medium, fine in zip(*diffs, strict=True):
         assert coarse > medium > fine
     assert np.all(diffs[-1] < 0.25 * diffs[0])
