@@ -267,6 +267,27 @@ def _clean(value: Any) -> Any:
     return value
 
 
+def _finish(sim: Any, out: Path, ds: Any, extras: Sequence[RunExtra],
+            summary_file: str | None, files: list[str], summary: dict[str, Any]
+            ) -> dict[str, Any]:
+    """Figures (when ``ds`` is given), the extras, the summary file; returns the summary."""
+    if ds is not None:
+        figures = write_figures(ds, out, model_snapshot(sim))
+        if figures:
+            summary["figures"] = figures
+            files.extend(figures)
+    for extra in extras:
+        files.extend(extra.finish(sim, out))
+        summary.update(getattr(extra, "summary", {}))
+    if summary_file:
+        files.append(str(out / summary_file))
+    summary["files"] = files
+    summary = _clean(summary)
+    if summary_file:
+        (out / summary_file).write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
+
+
 def execute(case: Any, out: Path, as_json: bool, quiet: bool,
             summary_file: str | None = None, divergence_ok: bool = False,
             resume: bool = False, extras: Sequence[RunExtra] = ()) -> int:
@@ -305,19 +326,8 @@ def execute(case: Any, out: Path, as_json: bool, quiet: bool,
         if ds is not None:
             write_dataset(ds, results)
             files.append(results)
-        extra_summary: dict[str, Any] = {}
-        if divergence_ok and ds is not None:  # the demo: its figures up to the divergence
-            figures = write_figures(ds, out, model_snapshot(sim))
-            files.extend(figures)
-        for extra in extras:
-            files.extend(extra.finish(sim, out))
-            extra_summary.update(getattr(extra, "summary", {}))
-        if summary_file:
-            files.append(str(out / summary_file))
-        summary = _clean(dict(getattr(err, "summary", {}), **extra_summary, diverged=str(err),
-                              files=files))
-        if summary_file:
-            (out / summary_file).write_text(json.dumps(summary, indent=2) + "\n")
+        summary = _finish(sim, out, ds if divergence_ok else None, extras, summary_file,
+                          files, dict(getattr(err, "summary", {}), diverged=str(err)))
         if not divergence_ok:
             raise DivergenceError(f"{divergence_line(err)} (results up to then in {results})",
                                   time=err.time) from None
@@ -338,19 +348,7 @@ def execute(case: Any, out: Path, as_json: bool, quiet: bool,
         summary["checkpoint_mean_s"] = sum(outputs.checkpoint_s) / len(outputs.checkpoint_s)
     if outputs.vtk is not None:
         summary["vtk_frames"] = outputs.vtk.n_steps
-    figures = write_figures(result.dataset, out, model_snapshot(sim))
-    if figures:
-        summary["figures"] = figures
-        files.extend(figures)
-    for extra in extras:
-        files.extend(extra.finish(sim, out))
-        summary.update(getattr(extra, "summary", {}))
-    if summary_file:
-        files.append(str(out / summary_file))
-    summary["files"] = files
-    summary = _clean(summary)
-    if summary_file:
-        (out / summary_file).write_text(json.dumps(summary, indent=2) + "\n")
+    summary = _finish(sim, out, result.dataset, extras, summary_file, files, summary)
     if as_json:
         print(json.dumps(summary))
     else:

@@ -20,25 +20,26 @@ goes to both sides of the free equations,
 
     ``(M + M_a) qdd_n + h = tau_air,n + M_a qdd*``,
 
-with ``qdd*`` the previous step's accelerations. When ``M_a`` matches the air's added mass the
-lagged term in ``tau_air`` is cancelled by ``M_a qdd*`` and the implicit ``M_a qdd_n`` takes its
-place: the scheme is stable for any ratio of added to structural mass (a rough ``M_a`` suffices:
-errors up to the size of ``M + M_a`` stay stable). The price is an ``M_a (qdd_n - qdd*)``
-perturbation: O(dt) (first order in the step). It is applied only where the aerodynamics model
-has added-mass effects (``aerodynamics.added_mass_stabilization``, default on for the vortex
-lattice); prescribed coordinates are unaffected (their accelerations are given; their control
-forces are computed with the true ``M``).
+with ``qdd*`` the backward difference of the last velocities that the lattice itself applies
+to its circulation (:meth:`papilio.simulate.loop.StepLoop._velocity_rate`). With ``M_a`` the
+lattice's own operator (:class:`LatticeAddedMass`) the lagged acceleration-proportional part of
+``tau_air`` is cancelled by ``M_a qdd*`` and the implicit ``M_a qdd_n`` takes its place; the
+price is an ``M_a (qdd_n - qdd*)`` perturbation, O(dt) (first order in the step). It is applied
+only where the aerodynamics model has added-mass effects
+(``aerodynamics.added_mass_stabilization``, default on for the vortex lattice); prescribed
+coordinates are unaffected (their accelerations are given; their control forces are computed
+with the true ``M``).
 
-Estimate: flat-plate strip theory. A strip of chord ``c`` and width ``ds`` carries
-``rho pi c^2 / 4 ds`` of air along its normal; spread uniformly over its panels (panel ``p`` of
-area ``A_p``: ``m_p = rho pi c A_p / 4``), at the panel centroid ``x_p``, normal ``n_p``:
-
-    ``M_a = sum_p m_p (n_p . J_p)^T (n_p . J_p)``,   ``J_p`` the (3, n) Jacobian of ``x_p``.
+A flat-plate strip estimate (``rho pi c^2 / 4`` per unit span along each panel normal) with the
+previous step's accelerations as ``qdd*`` was tried first: it kept the run bounded, but the
+residual lag made the free flight depend on the step (pitch after one flap -1.1, +0.06, -0.26
+rad for 100, 200, 400 steps per flap), so it was replaced by the lattice's operator.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -48,72 +49,16 @@ from papilio.simulate.system import MultibodySystem
 FloatArray = NDArray[np.float64]
 
 
-class AddedMassEstimate:
-    """Flat-plate generalized added mass of the wings.
-
-    Parameters
-    ----------
-    system
-        The multibody system.
-    wing_nodes
-        ``{body: (nc + 1, ns + 1, 3) node grid in the body frame [m]}``.
-    density
-        Air density [kg/m^3].
-    """
-
-    def __init__(self, system: MultibodySystem, wing_nodes: dict[str, FloatArray],
-                 density: float) -> None:
-        self.system = system
-        self.density = float(density)
-        self._bodies: list[str] = []
-        self._centroids: list[FloatArray] = []
-        self._normals: list[FloatArray] = []
-        self._masses: list[FloatArray] = []
-        for body, nodes in wing_nodes.items():
-            n = np.asarray(nodes, dtype=float)
-            a, b, c, d = n[:-1, :-1], n[:-1, 1:], n[1:, 1:], n[1:, :-1]
-            cross = 0.5 * np.cross(c - a, b - d)
-            area = np.linalg.norm(cross, axis=-1)
-            normal = cross / np.maximum(area, 1e-300)[..., None]
-            chord = np.linalg.norm(0.5 * (n[-1, :-1] + n[-1, 1:]) - 0.5 * (n[0, :-1] + n[0, 1:]),
-                                   axis=-1)
-            mass = self.density * np.pi / 4.0 * chord[None, :] * area
-            self._bodies.append(body)
-            self._centroids.append((0.25 * (a + b + c + d)).reshape(-1, 3))
-            self._normals.append(normal.reshape(-1, 3))
-            self._masses.append(mass.reshape(-1))
-
-    @property
-    def total_mass(self) -> float:
-        """Sum of the panels' added masses [kg] (all wings)."""
-        return float(sum(m.sum() for m in self._masses))
-
-    def matrix(self, q: FloatArray) -> FloatArray:
-        """(n, n) generalized added mass at configuration ``q`` [kg, kg m, kg m^2]."""
-        n = self.system.n
-        out = np.zeros((n, n))
-        states = self.system.body_states(q, np.zeros(n), frame="lab")
-        for body, cen, nor, mass in zip(self._bodies, self._centroids, self._normals,
-                                        self._masses, strict=True):
-            st = states[body]
-            jac = self.system.point_jacobian(q, body, st.position)  # (6, n) at the origin
-            r = cen @ st.rotation.T  # centroid offsets from the origin, lab
-            nw = nor @ st.rotation.T  # normals, lab
-            # n . (v_o + w x r) = n . v_o + (r x n) . w
-            rows = nw @ jac[:3] + np.cross(r, nw) @ jac[3:]
-            out += rows.T @ (mass[:, None] * rows)
-        return out
-
-
 class LatticeAddedMass:
     """The vortex lattice's own generalized added mass (exact for the discrete model).
 
     Built from :meth:`papilio.aero.vlm.VortexLatticeModel.added_mass_operator` at the last
     aerodynamic step: ``M_a = -U_f^T diag(rho A) influence^-1 U_c`` with ``U`` the normal
     projections of the point Jacobians at the collocation and force points. Unlike the
-    flat-plate :class:`AddedMassEstimate` it matches the air's acceleration-proportional
-    reaction as the lattice computes it, so the stabilized equations treat it implicitly with
-    no residual lag (measured: the free flight of individual B converges with the step).
+    flat-plate strip estimate tried first (module docstring) it matches the air's
+    acceleration-proportional reaction as the lattice computes it, so the stabilized equations
+    treat it implicitly with no residual lag (measured: the free flight of individual B
+    converges with the step).
 
     Parameters
     ----------
@@ -149,9 +94,12 @@ class LatticeAddedMass:
         return op.generalized(rows_c, rows_f)
 
 
-def stabilized_rhs_shift(added: FloatArray, qdd_ref: FloatArray) -> FloatArray:
-    """``M_a qdd*``: the right-hand-side term of the stabilized equations."""
-    return added @ qdd_ref
+class AddedMass(Protocol):
+    """What the step loop needs of an added-mass model: a generalized matrix at ``q``."""
+
+    def matrix(self, q: FloatArray) -> FloatArray:
+        """(n, n) generalized added mass [kg, kg m, kg m^2] at configuration ``q``."""
+        ...
 
 
-__all__: Sequence[str] = ("AddedMassEstimate", "LatticeAddedMass", "stabilized_rhs_shift")
+__all__: Sequence[str] = ("AddedMass", "LatticeAddedMass")

@@ -58,7 +58,7 @@ from papilio.dynamics import (
     solve_partitioned,
 )
 from papilio.errors import DivergenceError
-from papilio.simulate.added_mass import AddedMassEstimate
+from papilio.simulate.added_mass import AddedMass
 from papilio.simulate.coupling import AeroCoupling, CoupledLoads
 from papilio.simulate.motion import PrescribedMotion
 from papilio.simulate.system import MultibodySystem
@@ -218,7 +218,7 @@ class StepLoop:
         integrator: str = "ab2",
         limits: DivergenceLimits | None = None,
         record_every: int = 1,
-        added_mass: AddedMassEstimate | None = None,
+        added_mass: AddedMass | None = None,
     ) -> None:
         if partition.n != system.n:
             raise ValueError(f"partition.n = {partition.n} but the system has {system.n}")

@@ -219,8 +219,3 @@ class LiftingSurface:
     def area(self) -> float:
         """Total panel area [m^2]."""
         return float(self.areas.sum())
-
-    @property
-    def trailing_edge_ring_nodes(self) -> FloatArray:
-        """``(n_span + 1, 3)`` the trailing-edge nodes [m] where the wake is shed."""
-        return self.ring_nodes[-1]
