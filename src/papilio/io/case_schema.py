@@ -24,6 +24,7 @@ from typing import Any
 
 from papilio.aero.ibm.config import NavierStokesConfig
 from papilio.aero.vlm.leading_edge import LEADING_EDGE_MODELS
+from papilio.aero.vlm.mirror import SYMMETRY_MODES
 from papilio.aero.vlm.wake import WAKE_SOLVERS
 from papilio.kinematics.catalog import LAWS
 from papilio.simulate import config as cfg
@@ -304,6 +305,11 @@ SECTIONS: tuple[Section, ...] = (
         Key("wake_solver", "string", "AeroConfig.wake_solver", allowed=WAKE_SOLVERS),
         Key("wake_tree_tolerance", "float", "AeroConfig.wake_tree_tolerance", positive=True,
             upper=0.1),
+        Key("symmetry", "string", "AeroConfig.symmetry", allowed=SYMMETRY_MODES,
+            doc="vlm only: auto computes one wing and mirrors it where the flight is "
+                "symmetric by construction (tethered, prescribed, longitudinal free flight, "
+                "prescribed feathering); mirror: always (an asymmetric step stops the run); "
+                "none: both wings computed"),
         Key("leading_edge", "string", "AeroConfig.leading_edge", allowed=LEADING_EDGE_MODELS),
         Key("lesp_critical", "float", "AeroConfig.lesp_critical", positive=True, upper=10.0),
         Key("intersections", "string", "AeroConfig.intersections",

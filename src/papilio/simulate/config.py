@@ -104,6 +104,11 @@ class AeroConfig:
         Core radius [m] of newly shed wake filaments (vortex lattice); None: the thickness of
         the wing's boundary layers at the trailing edge,
         :func:`papilio.simulate.aero_setup.boundary_layer_core_radius`.
+    symmetry
+        Mirror symmetry of the vortex lattice (:mod:`papilio.aero.vlm.mirror`): ``"auto"``
+        (default: used where the flight is mirror-symmetric by construction,
+        :func:`papilio.simulate.runs.mirror_symmetric`), ``"mirror"`` (always; a step whose
+        wings are not mirror images stops the run with a ConfigError) or ``"none"``.
     intersections
         What a vortex-lattice run does when two wings (or a wing and a body) pass through
         each other: ``"warn"`` (one warning with the time and depth, default), ``"error"``
@@ -129,6 +134,7 @@ class AeroConfig:
     lesp_critical: float = DEFAULT_LESP_CRITICAL
     wake_core_radius: float | None = None
     intersections: str = "warn"
+    symmetry: str = "auto"
 
 
 @dataclass(frozen=True)

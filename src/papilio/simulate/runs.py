@@ -152,6 +152,12 @@ class Simulation:
                            # a wing sees the other wing's bound vorticity spread over the
                            # same boundary-layer thickness (the roots are a thorax apart)
                            "interaction_core_radius": core}
+                symmetric = mirror_symmetric(case)
+                if symmetric:
+                    # surfaces (wing_left, wing_right): the left the image of the right
+                    # in the lab's x-y plane (z lateral)
+                    options.update(mirror=[(0, 1)], mirror_axis=2,
+                                   mirror_strict=a.symmetry == "mirror")
             aero = build_aerodynamics(b, a.model, case.flow.density, freestream,
                                       n_chord=a.n_chord, n_span=a.n_span, wake=a.wake,
                                       max_wake_age=age, tip_chord_fraction=a.tip_chord_fraction,
@@ -671,6 +677,54 @@ def mode_coordinates(case: Case) -> tuple[int, ...]:
     if case.mode == "free_flight" and case.free_flight.longitudinal:
         return LONGITUDINAL_FREE_COORDINATES
     return tuple(FREE_COORDINATES[case.mode])
+
+
+def mirror_symmetric(case: Case) -> bool:
+    """Whether a case's vortex lattice computes the right wing only and mirrors it.
+
+    ``aerodynamics.symmetry = "auto"`` (default) uses the mirror where the flight is
+    mirror-symmetric *by construction*: the wings' joint angles are symmetric (every
+    kinematics law of papilio is), the thorax moves in the sagittal plane and no free
+    coordinate can leave it: tethered and prescribed flights, and free flights with
+    ``free_flight.longitudinal = true``, all with prescribed feathering (passive feathering
+    frees each wing's own torsion, whose antisymmetric motion the mirror would hide). A free
+    flight with all six thorax coordinates free is never mirrored automatically, even where
+    it starts symmetric: its lateral motion grows from asymmetries that the mirror would
+    remove. Should a mirrored run's wings nevertheless stop being mirror images (a
+    controller, a restored state), the model computes both wings from then on. ``"mirror"``
+    asks for the mirror in any tethered, prescribed or longitudinal free flight (passive
+    feathering included) and stops the run with a ConfigError at a step whose wings are not
+    mirror images; ``"none"`` never mirrors.
+
+    Parameters
+    ----------
+    case
+        The case.
+
+    Returns
+    -------
+    bool
+        True where the vortex lattice is to use the mirror symmetry.
+
+    Raises
+    ------
+    ConfigError
+        ``symmetry = "mirror"`` for a flight whose lateral coordinates are free.
+    """
+    a = case.aerodynamics
+    if a.model != "vlm" or a.symmetry == "none":
+        return False
+    sagittal = case.mode in ("tethered", "prescribed") or (
+        case.mode == "free_flight" and case.free_flight.longitudinal)
+    if a.symmetry == "mirror":
+        if not sagittal:
+            raise ConfigError(
+                f"aerodynamics.symmetry = 'mirror': mode = {case.mode!r} frees the lateral "
+                "motion (only tethered, prescribed and free_flight.longitudinal = true flights "
+                "are mirror-symmetric)"
+            )
+        return True
+    return sagittal and not case.wings.passive
 
 
 def free_coordinates(case: Case) -> tuple[int, ...]:

@@ -68,6 +68,7 @@ from papilio.aero.vlm.kernels import (
 )
 from papilio.aero.vlm.lattice import LiftingSurface
 from papilio.aero.vlm.leading_edge import DEFAULT_LESP_CRITICAL, LeadingEdgeModel
+from papilio.aero.vlm.mirror import MIRROR_TOLERANCE, MirrorPair, MirrorSymmetry, detect_pairs
 from papilio.aero.vlm.segments import (
     lattice_segments,
     net_segment_strengths,
@@ -344,6 +345,28 @@ class VortexLatticeModel(AerodynamicModel):
         in near-hover that cuts through its own wake piles shed vorticity into ever tighter
         vortices until the free wake diverges (seen on Li et al. 2025's flyer after three strokes);
         new wake rows keep the small core, so the Kutta-region accuracy is unchanged.
+    mirror
+        ``(image, source)`` surface pairs of a mirror-symmetric flight (None: no symmetry
+        used, the default). Surface ``image`` and its wake are then taken to be the
+        reflections of surface ``source`` and its wake in the inertial plane
+        ``x[mirror_axis] = 0`` (:mod:`papilio.aero.vlm.mirror`): only the sources' targets
+        (collocation points, bound-segment midpoints, wake nodes) are computed, each against
+        the sources' lattices and, through the target's reflection, their images; the
+        circulation comes from the reduced (sources only) system; the images' circulation,
+        wake, wake velocities and loads are the reflections of their sources'. Half the
+        Biot-Savart work and exact mirror symmetry; the results equal the full computation's
+        to round-off (``tests/aero/test_aero_vlm_mirror.py``). Every step checks that the
+        kinematics given for each image are the reflection of its source's (nodes to
+        :data:`~papilio.aero.vlm.mirror.MIRROR_TOLERANCE` of the lattice's size, point
+        velocities to that fraction of the largest speed); the free stream must lie in the
+        plane.
+    mirror_axis
+        Inertial axis normal to the mirror plane (default 2: the butterfly's lab z, lateral).
+    mirror_strict
+        What a step whose kinematics (or a restored state) are not mirror-symmetric does:
+        True (default) raises :class:`~papilio.errors.ConfigError`; False drops the symmetry
+        for the rest of the run and computes every surface (``aerodynamics.symmetry =
+        "auto"``, where the symmetry was inferred from the case).
     """
 
     def __init__(
@@ -367,6 +390,9 @@ class VortexLatticeModel(AerodynamicModel):
         leading_edge: str = "attached",
         lesp_critical: float = DEFAULT_LESP_CRITICAL,
         wake_precision: str = "double",
+        mirror: Sequence[tuple[int, int]] | None = None,
+        mirror_axis: int = 2,
+        mirror_strict: bool = True,
     ) -> None:
         if not surfaces:
             raise ConfigError("surfaces: at least one lifting surface is needed")
@@ -465,6 +491,26 @@ class VortexLatticeModel(AerodynamicModel):
         self._state: VortexLatticeState | None = None
         self._placed: list[_Placed] = []
         self._matrix: FloatArray | None = None
+        # the full influence matrix of the last step is assembled only when asked for
+        # (added_mass_operator) where the mirror solve skipped it
+        self._full_matrix_pending = False
+        if mirror is not None:
+            pairs = [(int(i), int(j)) for i, j in mirror]
+            MirrorSymmetry([MirrorPair(i, j) for i, j in pairs], self.n_surfaces, mirror_axis)
+            if abs(float(self.freestream[int(mirror_axis)])) > 0.0:
+                raise ConfigError(
+                    f"mirror: the free stream {self.freestream.tolist()} has a component "
+                    f"normal to the mirror plane x[{mirror_axis}] = 0"
+                )
+            self._mirror_request: list[tuple[int, int]] | None = pairs
+        else:
+            self._mirror_request = None
+        self.mirror_axis = int(mirror_axis)
+        self.mirror_strict = bool(mirror_strict)
+        #: The mirror symmetry in use (None: every surface computed), set by :meth:`start`
+        #: and :meth:`restore` from the surfaces' placement; dropped by a non-strict model
+        #: at the first step that is not symmetric.
+        self.mirror: MirrorSymmetry | None = None
         # Tree of the older wake rows for the current step (None: direct sums), built in
         # _solve_circulation and reused by _flow_velocities (those rows do not change between).
         self._tree: SegmentTree | None = None
@@ -495,6 +541,7 @@ class VortexLatticeModel(AerodynamicModel):
         """
         self._check_kinematics(kinematics)
         self._placed = [self._place(s, k) for s, k in zip(self.surfaces, kinematics, strict=True)]
+        self._setup_mirror(float(time))
         wakes = [Wake.empty(p.ring_nodes[-1]) for p in self._placed]
         self._state = VortexLatticeState(
             time=float(time),
@@ -528,6 +575,8 @@ class VortexLatticeModel(AerodynamicModel):
         if not dt > 0:
             raise ConfigError(f"time = {time!r}: must be later than the last step {state.time!r}")
         self._placed = [self._place(s, k) for s, k in zip(self.surfaces, kinematics, strict=True)]
+        if self.mirror is not None:
+            self._mirror_placement(float(time))
         self._advance_wakes(state, dt)
         circulation = self._solve_circulation(state)
         rates = self._circulation_rates(state, float(time), circulation)
@@ -539,10 +588,18 @@ class VortexLatticeModel(AerodynamicModel):
         state.previous_wake_velocity = state.wake_velocity
         state.previous_dt = dt
         state.wake_velocity = wake_velocity
-        return [
-            self._loads(i, circulation[i], rates[i], segment_velocity[i])
-            for i in range(self.n_surfaces)
-        ]
+        mirror = self.mirror
+        if mirror is None:
+            return [
+                self._loads(i, circulation[i], rates[i], segment_velocity[i])
+                for i in range(self.n_surfaces)
+            ]
+        loads: list[SurfaceLoads] = [None] * self.n_surfaces  # type: ignore[list-item]
+        for pair in mirror.pairs:
+            s = pair.source
+            loads[s] = self._loads(s, circulation[s], rates[s], segment_velocity[s])
+            loads[pair.image] = mirror.loads(pair, loads[s])
+        return loads
 
     @staticmethod
     def _circulation_rates(
@@ -587,9 +644,14 @@ class VortexLatticeModel(AerodynamicModel):
         state = copy.deepcopy(state)
         self._state = state
         self._tree = None
+        self._matrix = None
+        self._full_matrix_pending = False
         self._placed = [
             self._place(s, k) for s, k in zip(self.surfaces, state.kinematics, strict=True)
         ]
+        self._setup_mirror(state.time)
+        if self.mirror is not None:
+            self._check_mirror_state(state)
 
     @property
     def time(self) -> float:
@@ -643,7 +705,12 @@ class VortexLatticeModel(AerodynamicModel):
         AddedMassOperator
             The operator of the last step.
         """
-        self._require_state()
+        state = self._require_state()
+        if self._matrix is None and self._full_matrix_pending:
+            # the mirror solve used the reduced system: the full matrix of the same step
+            matrix = self._surface_matrix()
+            self._add_newest_wake_columns(state, matrix)
+            self._matrix = matrix
         if self._matrix is None:
             raise RuntimeError("added_mass_operator() needs one step() first")
         collocation = np.concatenate([p.collocation for p in self._placed])
@@ -690,6 +757,85 @@ class VortexLatticeModel(AerodynamicModel):
         vel = out.T.reshape(pts.shape)
         return vel + self.freestream if include_freestream else vel
 
+    # ------------------------------------------------------------------ mirror symmetry
+    def _setup_mirror(self, time: float) -> None:
+        """Find the mirror pairs' node order from the current placement (start, restore)."""
+        self.mirror = None
+        if self._mirror_request is None:
+            return
+        try:
+            pairs = detect_pairs(self._mirror_request, [p.ring_nodes for p in self._placed],
+                                 self.mirror_axis)
+        except ConfigError as err:
+            self._mirror_failed(time, str(err))
+            return
+        self.mirror = MirrorSymmetry(pairs, self.n_surfaces, self.mirror_axis)
+        self._mirror_placement(time)
+
+    def _mirror_failed(self, time: float, why: str) -> None:
+        """A step or state that is not mirror-symmetric: raise (strict) or drop the mirror."""
+        if self.mirror_strict:
+            raise ConfigError(f"mirror symmetry at t = {time:.6g} s: {why}")
+        self.mirror = None
+        self._mirror_request = None
+
+    def _mirror_placement(self, time: float) -> None:
+        """Check that each image is placed and moving as its source's reflection, then place
+        it exactly so (its geometry then mirrors the source's to the last bit)."""
+        mirror = self.mirror
+        assert mirror is not None
+        for pair in mirror.pairs:
+            src, img = self._placed[pair.source], self._placed[pair.image]
+            mismatch = mirror.node_mismatch(pair, img.ring_nodes, src.ring_nodes)
+            v_src = src.kinematics.point_velocity(src.ring_nodes)
+            v_img = img.kinematics.point_velocity(img.ring_nodes)
+            speed = max(float(np.max(np.abs(v_src))), float(np.max(np.abs(self.freestream))),
+                        1e-300)
+            v_mismatch = float(np.max(np.abs(v_img - mirror.nodes(pair, v_src)))) / speed
+            if mismatch > MIRROR_TOLERANCE or v_mismatch > MIRROR_TOLERANCE:
+                self._mirror_failed(time, (
+                    f"surface {pair.image} is not the reflection of surface {pair.source} "
+                    f"(nodes off by {mismatch:.2e}, point velocities by {v_mismatch:.2e} "
+                    f"relative; tolerance {MIRROR_TOLERANCE:g})"
+                ))
+                return
+            surface = self.surfaces[pair.source]
+            grid = (surface.n_chord, surface.n_span, 3)
+            self._placed[pair.image] = _Placed(
+                ring_nodes=np.ascontiguousarray(mirror.nodes(pair, src.ring_nodes)),
+                collocation=np.ascontiguousarray(
+                    mirror.nodes(pair, src.collocation.reshape(grid)).reshape(-1, 3)),
+                # node for node the reflected ring turns the other way: normal -M n
+                normals=np.ascontiguousarray(
+                    pair.sign * mirror.nodes(pair, src.normals.reshape(grid)).reshape(-1, 3)),
+                kinematics=img.kinematics,
+            )
+
+    def _check_mirror_state(self, state: VortexLatticeState) -> None:
+        """A restored state must be mirror-symmetric (to the tolerance) to be continued so."""
+        mirror = self.mirror
+        assert mirror is not None
+        for pair in mirror.pairs:
+            w_src, w_img = state.wakes[pair.source], state.wakes[pair.image]
+            scale = max(float(np.max(np.abs(state.circulation[pair.source]))), 1e-300)
+            bad = (
+                w_src.nodes.shape != w_img.nodes.shape
+                or mirror.node_mismatch(pair, w_img.nodes, w_src.nodes) > MIRROR_TOLERANCE
+                or float(np.max(np.abs(
+                    w_img.strengths - mirror.circulation(pair, w_src.strengths)), initial=0.0)
+                ) > MIRROR_TOLERANCE * scale
+                or float(np.max(np.abs(
+                    state.circulation[pair.image]
+                    - mirror.circulation(pair, state.circulation[pair.source])))
+                ) > MIRROR_TOLERANCE * scale
+            )
+            if bad:
+                self._mirror_failed(state.time, (
+                    f"the restored wake or circulation of surface {pair.image} is not the "
+                    f"reflection of surface {pair.source}'s"
+                ))
+                return
+
     # ------------------------------------------------------------------ internals
     def _require_state(self) -> VortexLatticeState:
         if self._state is None:
@@ -725,8 +871,15 @@ class VortexLatticeModel(AerodynamicModel):
         )
 
     def _advance_wakes(self, state: VortexLatticeState, dt: float) -> None:
-        """Convect (free / rigid) or renew (none) each wake, then shed a new row."""
+        """Convect (free / rigid) or renew (none) each wake, then shed a new row.
+
+        With mirror symmetry only the sources' wakes; each image's is their reflection.
+        """
+        mirror = self.mirror
+        images = () if mirror is None else tuple(p.image for p in mirror.pairs)
         for i, placed in enumerate(self._placed):
+            if i in images:
+                continue
             te = placed.ring_nodes[-1]
             if self.wake_model == "none":
                 state.wakes[i] = self._steady_trailing_wake(te, placed.kinematics)
@@ -737,6 +890,9 @@ class VortexLatticeModel(AerodynamicModel):
             wake.nodes[0] = te + self.shed_fraction * (wake.nodes[0] - te)
             wake.shed_row(te)
             wake.truncate(self.max_wake_age)
+        if mirror is not None:
+            for pair in mirror.pairs:
+                state.wakes[pair.image] = mirror.wake(pair, state.wakes[pair.source])
 
     @staticmethod
     def _wake_displacement(state: VortexLatticeState, i: int, dt: float) -> FloatArray:
@@ -775,22 +931,14 @@ class VortexLatticeModel(AerodynamicModel):
         )
 
     def _solve_circulation(self, state: VortexLatticeState) -> list[FloatArray]:
+        if self.mirror is not None:
+            return self._solve_circulation_mirror(state)
+        self._full_matrix_pending = False
         n_total = int(self._offsets[-1])
-        matrix = np.empty((n_total, n_total))
+        matrix = self._surface_matrix()
         rhs = np.empty(n_total)
-        core_sq = self.bound_core_radius**2
-        cross_sq = self.interaction_core_radius**2
         for r, placed_r in enumerate(self._placed):
             rows = slice(self._offsets[r], self._offsets[r + 1])
-            for s, placed_s in enumerate(self._placed):
-                cols = slice(self._offsets[s], self._offsets[s + 1])
-                if r == s:
-                    matrix[rows, cols] = self._self_influence[r]
-                else:
-                    ring_normal_influence(
-                        placed_r.collocation, placed_r.normals, placed_s.ring_nodes,
-                        np.full(placed_s.ring_nodes.shape[0], cross_sq), matrix[rows, cols],
-                    )
             kin = placed_r.kinematics
             onset = self.freestream - kin.point_velocity(placed_r.collocation)
             rhs[rows] = -np.einsum("ij,ij->i", onset, placed_r.normals)
@@ -803,6 +951,54 @@ class VortexLatticeModel(AerodynamicModel):
         self._tree = self._older_wake_tree(state, colloc_soa)
         if self._tree is not None:
             tree_velocities(self._tree, colloc_soa, old_wake_velocity, self._tree_parameters)
+        self._add_newest_wake_columns(state, matrix)
+        for wake in state.wakes:
+            if wake.n_rows > 1 and self._tree is None:
+                older = wake.strengths[1:]
+                span, chord = net_segment_strengths(older)
+                lattice_velocities(
+                    colloc_soa,
+                    np.ascontiguousarray(wake.nodes[1:].transpose(2, 0, 1)),
+                    span, chord, self._wake_row_cores(wake)[1:], old_wake_velocity,
+                )
+        rhs -= np.einsum("ji,ij->i", old_wake_velocity, all_normals)
+        with _one_blas_thread():
+            gamma = np.linalg.solve(matrix, rhs)
+        self._matrix = matrix
+        circulation = []
+        for s, surface in enumerate(self.surfaces):
+            g = gamma[self._offsets[s] : self._offsets[s + 1]].reshape(
+                surface.n_chord, surface.n_span
+            )
+            circulation.append(g)
+            state.wakes[s].set_newest_strength(g[-1])
+        return circulation
+
+    def _surface_matrix(self) -> FloatArray:
+        """The surfaces' ring-ring block of the influence matrix (P, P) [1/m]."""
+        n_total = int(self._offsets[-1])
+        matrix = np.empty((n_total, n_total))
+        cross_sq = self.interaction_core_radius**2
+        for r, placed_r in enumerate(self._placed):
+            rows = slice(self._offsets[r], self._offsets[r + 1])
+            for s, placed_s in enumerate(self._placed):
+                cols = slice(self._offsets[s], self._offsets[s + 1])
+                if r == s:
+                    matrix[rows, cols] = self._self_influence[r]
+                else:
+                    ring_normal_influence(
+                        placed_r.collocation, placed_r.normals, placed_s.ring_nodes,
+                        np.full(placed_s.ring_nodes.shape[0], cross_sq), matrix[rows, cols],
+                    )
+        return matrix
+
+    def _add_newest_wake_columns(self, state: VortexLatticeState, matrix: FloatArray) -> None:
+        """Add every surface's newest wake rings to its trailing-edge columns of ``matrix``."""
+        n_total = int(self._offsets[-1])
+        core_sq = self.bound_core_radius**2
+        cross_sq = self.interaction_core_radius**2
+        all_colloc = np.concatenate([p.collocation for p in self._placed])
+        all_normals = np.concatenate([p.normals for p in self._placed])
         for s, surface in enumerate(self.surfaces):
             wake = state.wakes[s]
             if wake.n_rows == 0:
@@ -826,24 +1022,101 @@ class VortexLatticeModel(AerodynamicModel):
                 surface.n_span
             )
             matrix[:, te_cols] += newest
+
+    def _solve_circulation_mirror(self, state: VortexLatticeState) -> list[FloatArray]:
+        """The circulation of a mirror-symmetric step from the sources' rows alone.
+
+        With every image ring carrying its source ring's symmetric circulation, the normal
+        velocity that an image lattice induces at a source collocation point ``p`` (normal
+        ``n``) is ``(M n) . v_source(M p)``: the reduced system is the sources' own block
+        plus the sources' influence at the reflected collocation points (interaction core,
+        as a surface sees another's), and likewise for the newest wake rows and the older
+        wake's known velocities.
+        """
+        mirror = self.mirror
+        assert mirror is not None
+        self._matrix = None
+        self._full_matrix_pending = True
+        sources = mirror.sources
+        sizes = [self.surfaces[s].n_panels for s in sources]
+        offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
+        n_half = int(offsets[-1])
+        core_sq = self.bound_core_radius**2
+        cross_sq = self.interaction_core_radius**2
+        colloc = np.concatenate([self._placed[s].collocation for s in sources])
+        normals = np.concatenate([self._placed[s].normals for s in sources])
+        # the sources' collocation points, then their reflections
+        both_colloc = np.concatenate([colloc, mirror.reflect(colloc)])
+        both_normals = np.concatenate([normals, mirror.reflect(normals)])
+        matrix = np.empty((n_half, n_half))
+        rhs = np.empty(n_half)
+        image_block = np.empty((n_half, n_half))
+        for b, s in enumerate(sources):
+            placed_s = self._placed[s]
+            cols = slice(offsets[b], offsets[b + 1])
+            for a, r in enumerate(sources):
+                rows = slice(offsets[a], offsets[a + 1])
+                if r == s:
+                    matrix[rows, cols] = self._self_influence[r]
+                else:
+                    placed_r = self._placed[r]
+                    ring_normal_influence(
+                        placed_r.collocation, placed_r.normals, placed_s.ring_nodes,
+                        np.full(placed_s.ring_nodes.shape[0], cross_sq), matrix[rows, cols],
+                    )
+            ring_normal_influence(
+                both_colloc[n_half:], both_normals[n_half:], placed_s.ring_nodes,
+                np.full(placed_s.ring_nodes.shape[0], cross_sq), image_block[:, cols],
+            )
+        matrix += image_block
+        for a, r in enumerate(sources):
+            placed_r = self._placed[r]
+            onset = self.freestream - placed_r.kinematics.point_velocity(placed_r.collocation)
+            rhs[offsets[a] : offsets[a + 1]] = -np.einsum("ij,ij->i", onset, placed_r.normals)
+        targets = np.ascontiguousarray(both_colloc.T)
+        old_wake_velocity = np.zeros((3, 2 * n_half))
+        self._tree = self._older_wake_tree(state, targets, sources)
+        if self._tree is not None:
+            tree_velocities(self._tree, targets, old_wake_velocity, self._tree_parameters)
+        for b, s in enumerate(sources):
+            surface = self.surfaces[s]
+            wake = state.wakes[s]
+            if wake.n_rows == 0:
+                continue
+            wake_cores = self._wake_row_cores(wake)
+            newest = np.empty((2 * n_half, surface.n_span))
+            newest_nodes = np.ascontiguousarray(wake.nodes[:2])
+            ring_normal_influence(
+                both_colloc, both_normals, newest_nodes,
+                np.array([cross_sq, max(cross_sq, wake_cores[1])]), newest,
+            )
+            own = slice(offsets[b], offsets[b + 1])
+            ring_normal_influence(
+                self._placed[s].collocation, self._placed[s].normals, newest_nodes,
+                np.array([core_sq, wake_cores[1]]), newest[own],
+            )
+            te_cols = offsets[b] + (surface.n_chord - 1) * surface.n_span + np.arange(
+                surface.n_span
+            )
+            matrix[:, te_cols] += newest[:n_half] + newest[n_half:]
             if wake.n_rows > 1 and self._tree is None:
-                older = wake.strengths[1:]
-                span, chord = net_segment_strengths(older)
+                span, chord = net_segment_strengths(wake.strengths[1:])
                 lattice_velocities(
-                    colloc_soa,
-                    np.ascontiguousarray(wake.nodes[1:].transpose(2, 0, 1)),
+                    targets, np.ascontiguousarray(wake.nodes[1:].transpose(2, 0, 1)),
                     span, chord, wake_cores[1:], old_wake_velocity,
                 )
-        rhs -= np.einsum("ji,ij->i", old_wake_velocity, all_normals)
+        induced = old_wake_velocity[:, :n_half] + mirror.reflect_soa(
+            old_wake_velocity[:, n_half:])
+        rhs -= np.einsum("ji,ij->i", induced, normals)
         with _one_blas_thread():
             gamma = np.linalg.solve(matrix, rhs)
-        self._matrix = matrix
-        circulation = []
-        for s, surface in enumerate(self.surfaces):
-            g = gamma[self._offsets[s] : self._offsets[s + 1]].reshape(
-                surface.n_chord, surface.n_span
-            )
-            circulation.append(g)
+        circulation: list[FloatArray] = [None] * self.n_surfaces  # type: ignore[list-item]
+        for b, pair in enumerate(mirror.pairs):
+            surface = self.surfaces[pair.source]
+            g = gamma[offsets[b] : offsets[b + 1]].reshape(surface.n_chord, surface.n_span)
+            circulation[pair.source] = g
+            circulation[pair.image] = np.ascontiguousarray(mirror.circulation(pair, g))
+        for s, g in enumerate(circulation):
             state.wakes[s].set_newest_strength(g[-1])
         return circulation
 
@@ -866,23 +1139,26 @@ class VortexLatticeModel(AerodynamicModel):
         cores[n_bound_rows:] = self._wake_row_cores(wake)[1 : n_rings + 1]
         return np.ascontiguousarray(nodes.transpose(2, 0, 1)), span, chord, cores
 
-    def _older_wake_tree(self, state: VortexLatticeState, probe: FloatArray
-                         ) -> SegmentTree | None:
-        """The tree of every wake's ring rows but the newest, or None for direct sums.
+    def _older_wake_tree(self, state: VortexLatticeState, probe: FloatArray,
+                         which: Sequence[int] | None = None) -> SegmentTree | None:
+        """The tree of the wakes' ring rows but the newest, or None for direct sums.
 
         ``probe`` (3, M): targets on which ``wake_solver = "auto"`` predicts the tree's cost
-        (the collocation points, plus the wake nodes for a free wake).
+        (the collocation points, plus the wake nodes for a free wake); ``which``: the wakes
+        (default all; with mirror symmetry the sources', ``probe`` then holds the reflected
+        targets as well).
         """
+        wakes = state.wakes if which is None else [state.wakes[i] for i in which]
         if self.wake_solver == "direct" or self.wake_model == "none":
             return None
         if self.wake_solver == "auto" and sum(
-            w.nodes.shape[0] * w.nodes.shape[1] * 2 for w in state.wakes
+            w.nodes.shape[0] * w.nodes.shape[1] * 2 for w in wakes
         ) < TREE_MIN_SEGMENTS:
             # an upper bound on the older rows' segments (2 per node) is below the break-even:
             # the same decision as below, without assembling the segments every step
             return None
         parts = []
-        for wake in state.wakes:
+        for wake in wakes:
             if wake.n_rows > 1:
                 span, chord = net_segment_strengths(wake.strengths[1:])
                 parts.append(lattice_segments(
@@ -907,9 +1183,10 @@ class VortexLatticeModel(AerodynamicModel):
         if self.wake_solver == "auto":
             targets = probe
             if self.wake_model == "free":
-                targets = np.concatenate(
-                    [probe, *(np.ascontiguousarray(w.nodes.reshape(-1, 3).T)
-                              for w in state.wakes)], axis=1)
+                nodes = [np.ascontiguousarray(w.nodes.reshape(-1, 3).T) for w in wakes]
+                if which is not None and self.mirror is not None:
+                    nodes += [self.mirror.reflect_soa(n) for n in nodes]
+                targets = np.concatenate([probe, *nodes], axis=1)
             if estimated_speedup(tree, targets, self._tree_parameters) < (
                 1.0 / TREE_MAX_COST_FRACTION
             ):
@@ -941,6 +1218,8 @@ class VortexLatticeModel(AerodynamicModel):
         self, state: VortexLatticeState
     ) -> tuple[list[tuple[FloatArray, FloatArray]], list[FloatArray]]:
         """Induced velocity at every bound segment midpoint and, for a free wake, wake node."""
+        if self.mirror is not None:
+            return self._flow_velocities_mirror(state)
         surface_targets: list[FloatArray] = []
         for placed in self._placed:
             span_mid, _, chord_mid, _ = segment_midpoints_and_vectors(placed.ring_nodes)
@@ -1005,6 +1284,96 @@ class VortexLatticeModel(AerodynamicModel):
             else:
                 v = np.broadcast_to(self.freestream, wake.nodes.shape).copy()
             wake_velocity.append(v)
+        return segment_velocity, wake_velocity
+
+    def _flow_velocities_mirror(
+        self, state: VortexLatticeState
+    ) -> tuple[list[tuple[FloatArray, FloatArray]], list[FloatArray]]:
+        """:meth:`_flow_velocities` of a mirror-symmetric step: the sources' targets only.
+
+        A source target ``p`` sees each source lattice directly and that lattice's image as
+        ``M v_source(M p)``; the image seen from ``p`` is another surface's lattice (the
+        interaction core for bound targets, the wake core for wake nodes). The images'
+        segment velocities are not computed (their loads are reflected, see :meth:`step`);
+        their wake velocities are the reflections of their sources'.
+        """
+        mirror = self.mirror
+        assert mirror is not None
+        sources = mirror.sources
+        surface_targets: list[FloatArray] = []
+        for s in sources:
+            span_mid, _, chord_mid, _ = segment_midpoints_and_vectors(self._placed[s].ring_nodes)
+            surface_targets.append(np.ascontiguousarray(
+                np.concatenate([span_mid.reshape(-1, 3), chord_mid.reshape(-1, 3)]).T
+            ))
+        surface_induced = [np.zeros_like(t) for t in surface_targets]
+        mirrored_targets = mirror.reflect_soa(np.concatenate(surface_targets, axis=1))
+        mirrored_induced = np.zeros_like(mirrored_targets)
+        free = self.wake_model == "free"
+        n_wake = 0
+        if free:
+            wake_targets = np.concatenate(
+                [state.wakes[s].nodes.reshape(-1, 3) for s in sources]).T
+            n_wake = wake_targets.shape[1]
+            # the sources' wake nodes, then their reflections
+            wake_targets = np.ascontiguousarray(
+                np.concatenate([wake_targets, mirror.reflect_soa(wake_targets)], axis=1))
+            wake_induced = np.zeros_like(wake_targets)
+        cross_sq = self.interaction_core_radius**2
+        tree = self._tree
+        for s in sources:
+            nodes, span, chord, cores = self._combined_lattice(
+                s, state.circulation[s], None if tree is None else 1
+            )
+            cross_cores = np.maximum(cores, cross_sq)
+            for k, r in enumerate(sources):
+                row_cores = cores if r == s else cross_cores
+                lattice_velocities(surface_targets[k], nodes, span, chord, row_cores,
+                                   surface_induced[k])
+            lattice_velocities(mirrored_targets, nodes, span, chord, cross_cores,
+                               mirrored_induced)
+            if free:
+                wake_cores = np.maximum(cores, max(self.wake_core_radius**2, cross_sq))
+                _WAKE_KERNELS[self.wake_precision](
+                    wake_targets, nodes, span, chord, wake_cores, wake_induced
+                )
+        if tree is not None:
+            blocks = [*surface_induced, mirrored_induced, *([wake_induced] if free else [])]
+            all_targets = np.concatenate(
+                [*surface_targets, mirrored_targets, *([wake_targets] if free else [])], axis=1
+            )
+            from_tree = np.zeros_like(all_targets)
+            tree_velocities(tree, all_targets, from_tree, self._tree_parameters)
+            start = 0
+            for block in blocks:
+                block += from_tree[:, start : start + block.shape[1]]
+                start += block.shape[1]
+        mirror.reflect_soa_inplace(mirrored_induced)
+        segment_velocity: list[tuple[FloatArray, FloatArray]] = [None] * self.n_surfaces  # type: ignore[list-item]
+        start = 0
+        for k, s in enumerate(sources):
+            n = surface_induced[k].shape[1]
+            induced = (surface_induced[k] + mirrored_induced[:, start : start + n]).T
+            start += n
+            nc1, ns1 = self._placed[s].ring_nodes.shape[:2]
+            n_span_seg = nc1 * (ns1 - 1)
+            segment_velocity[s] = (induced[:n_span_seg].reshape(nc1, ns1 - 1, 3),
+                                   induced[n_span_seg:].reshape(nc1 - 1, ns1, 3))
+        wake_velocity: list[FloatArray] = [None] * self.n_surfaces  # type: ignore[list-item]
+        if free:
+            total = (wake_induced[:, :n_wake]
+                     + mirror.reflect_soa_inplace(wake_induced[:, n_wake:])).T
+        start = 0
+        for pair in mirror.pairs:
+            wake = state.wakes[pair.source]
+            if free:
+                n = wake.nodes.shape[0] * wake.nodes.shape[1]
+                v = total[start : start + n].reshape(wake.nodes.shape) + self.freestream
+                start += n
+            else:
+                v = np.broadcast_to(self.freestream, wake.nodes.shape).copy()
+            wake_velocity[pair.source] = v
+            wake_velocity[pair.image] = mirror.nodes(pair, v)
         return segment_velocity, wake_velocity
 
     def _loads(
