@@ -26,7 +26,7 @@ from pathlib import Path
 
 import pytest
 
-from papilio.aero.vlm.leading_edge import LEADING_EDGE_MODELS
+from papilio.aero.vlm.leading_edge import FORCE_MODELS
 from papilio.errors import ConfigError
 from papilio.mechanism.flyer import (
     FLYER_LEADING_EDGE,
@@ -69,7 +69,7 @@ def test_each_leading_edge_model_runs_and_the_default_stands_against_li2025() ->
     `lesp`, which keeps part of the suction, lies between `normal` (none) and `attached` (all)
     in mean lift and thrust; the default's lift and thrust are within the bands of the module
     docstring of Li et al. 2025's CFD numbers."""
-    res = {m: simulate_flyer(_coarse(m)) for m in LEADING_EDGE_MODELS}
+    res = {m: simulate_flyer(_coarse(m)) for m in FORCE_MODELS}
     for m, r in res.items():
         assert math.isfinite(r.mean_lift) and math.isfinite(r.mean_thrust), m
         assert r.summary()["leading_edge"] == m

@@ -796,7 +796,8 @@ class VtkSeriesWriter:
         ))
 
     def _write_wake(self, index: int, time: float, model: Any) -> Path:
-        wakes = list(model.wakes)
+        # the trailing-edge wakes, then any leading-edge sheets (leading_edge = "shedding")
+        wakes = [*model.wakes, *getattr(model, "leading_edge_wakes", [])]
         grids = [w.nodes for w in wakes]
         cell_age = [
             np.broadcast_to(0.5 * (w.ages[:-1] + w.ages[1:])[:, None], w.strengths.shape)

@@ -97,9 +97,12 @@ class AeroConfig:
     leading_edge
         Leading-edge force model of the vortex lattice (:mod:`papilio.aero.vlm.leading_edge`):
         ``"attached"``, ``"normal"`` (the case default, chosen from the evidence in
-        docs/aerodynamics.md), ``"separated"`` or ``"lesp"``.
+        docs/aerodynamics.md), ``"separated"``, ``"lesp"`` or ``"shedding"`` (leading-edge
+        vortex sheets shed where the LESP exceeds ``lesp_critical``, with the ``"lesp"`` loads:
+        :mod:`papilio.aero.vlm.leading_edge_shedding`).
     lesp_critical
-        Critical leading-edge suction parameter of ``leading_edge = "lesp"``.
+        Critical leading-edge suction parameter of ``leading_edge = "lesp"`` and
+        ``"shedding"``.
     wake_core_radius
         Core radius [m] of newly shed wake filaments (vortex lattice); None: the thickness of
         the wing's boundary layers at the trailing edge,

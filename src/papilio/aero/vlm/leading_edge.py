@@ -37,6 +37,12 @@ whether the flow stays attached round the edge:
     ``|A_0| <= LESP_crit`` the suction is kept, above it the suction is limited to the
     critical value and the rest is lost (papilio sheds no leading-edge vortex, so the lost
     part goes nowhere: the model sits between ``"attached"`` and ``"normal"``).
+``"shedding"``
+    The ``"lesp"`` loads on a lattice that also sheds a vortex sheet from the leading edge of
+    every strip whose LESP would exceed the critical value
+    (:mod:`papilio.aero.vlm.leading_edge_shedding`): the suction above the limit goes into a
+    leading-edge vortex whose induction reaches the loads through the local velocities and
+    the circulation's rate.
 
 All models leave the normal part of every panel force unchanged, and so agree with each other
 to first order in the angle of attack (the suction is second order).
@@ -56,7 +62,9 @@ from papilio.errors import ConfigError
 FloatArray = NDArray[np.float64]
 
 #: ``leading_edge`` values.
-LEADING_EDGE_MODELS: tuple[str, ...] = ("attached", "normal", "separated", "lesp")
+LEADING_EDGE_MODELS: tuple[str, ...] = ("attached", "normal", "separated", "lesp", "shedding")
+#: The models that only change the loads (``"shedding"`` also sheds vortices).
+FORCE_MODELS: tuple[str, ...] = ("attached", "normal", "separated", "lesp")
 #: Default critical leading-edge suction parameter of the ``"lesp"`` model. Ramesh et al.
 #: (2014) find values of order 0.1-0.3 for thin airfoils at Reynolds numbers 1e4-1e5; a case
 #: can set its own.
@@ -72,7 +80,7 @@ class LeadingEdgeModel:
     name
         One of :data:`LEADING_EDGE_MODELS`.
     lesp_critical
-        Critical leading-edge suction parameter (``"lesp"`` only), > 0.
+        Critical leading-edge suction parameter (``"lesp"`` and ``"shedding"``), > 0.
     """
 
     name: str = "attached"
@@ -259,7 +267,8 @@ def apply(model: LeadingEdgeModel, seg: SegmentForces, normals: FloatArray, dens
         return normal
     a0 = leading_edge_singularity(suction, density, strip_chord, strip_width,
                                   leading_edge_speed)
-    # kept fraction of the suction: 1 below the critical value, (crit / A0)^2 above it
+    # "lesp" and "shedding": kept fraction of the suction: 1 below the critical value,
+    # (crit / A0)^2 above it
     kept = np.ones_like(a0)
     over = a0 > model.lesp_critical
     kept[over] = (model.lesp_critical / a0[over]) ** 2

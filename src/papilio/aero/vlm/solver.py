@@ -61,6 +61,7 @@ from threadpoolctl import ThreadpoolController
 
 from papilio.aero.interface import AerodynamicModel, SurfaceKinematics, SurfaceLoads
 from papilio.aero.vlm import leading_edge
+from papilio.aero.vlm import leading_edge_shedding as shedding
 from papilio.aero.vlm.kernels import (
     lattice_velocities,
     lattice_velocities_mixed,
@@ -185,6 +186,10 @@ class VortexLatticeState:
     previous_wake_velocity, previous_dt
         The wake velocities of the step before ``time`` and that step's length [s], for the
         second-order convection (None before the second step).
+    leading_edge_wakes, leading_edge_wake_velocity, previous_leading_edge_wake_velocity
+        ``leading_edge = "shedding"`` only (None otherwise): each surface's leading-edge
+        sheet (:mod:`papilio.aero.vlm.leading_edge_shedding`) and its nodes' velocities at
+        ``time`` and at the step before.
     """
 
     time: float
@@ -195,6 +200,9 @@ class VortexLatticeState:
     history: list[tuple[float, list[FloatArray]]] = field(default_factory=list)
     previous_wake_velocity: list[FloatArray] | None = None
     previous_dt: float | None = None
+    leading_edge_wakes: list[Wake] | None = None
+    leading_edge_wake_velocity: list[FloatArray] | None = None
+    previous_leading_edge_wake_velocity: list[FloatArray] | None = None
 
 
 @dataclass(frozen=True)
@@ -321,10 +329,15 @@ class VortexLatticeModel(AerodynamicModel):
     leading_edge
         What the lattice does with its leading-edge suction: ``"attached"`` (kept: the
         classical thin-wing loads, default), ``"normal"`` (dropped: pressure integration),
-        ``"separated"`` (Polhamus' suction analogy) or ``"lesp"`` (kept up to a critical
-        leading-edge suction parameter); see :mod:`papilio.aero.vlm.leading_edge`.
+        ``"separated"`` (Polhamus' suction analogy), ``"lesp"`` (kept up to a critical
+        leading-edge suction parameter); see :mod:`papilio.aero.vlm.leading_edge`; or
+        ``"shedding"``: vortex sheets shed from the leading edges where the leading-edge suction
+        parameter would exceed its critical value, with the ``"lesp"`` loads
+        (:mod:`papilio.aero.vlm.leading_edge_shedding`; needs a free or rigid wake).
     lesp_critical
-        Critical leading-edge suction parameter of ``leading_edge = "lesp"``.
+        Critical leading-edge suction parameter of ``leading_edge = "lesp"`` and
+        ``"shedding"`` (``"shedding"`` computes every surface: a non-strict ``mirror`` is
+        dropped, a strict one refused).
     wake_precision
         Arithmetic of the velocities that convect a free wake's nodes (nine tenths of a
         flapping run's Biot-Savart work): ``"double"`` (default, float64) or ``"mixed"``
@@ -406,6 +419,10 @@ class VortexLatticeModel(AerodynamicModel):
             raise ConfigError(f"shed_fraction = {shed_fraction!r}: must be in (0, 1]")
         self.shed_fraction = float(shed_fraction)
         self.leading_edge = LeadingEdgeModel(leading_edge, float(lesp_critical))
+        self._shedding = self.leading_edge.name == "shedding"
+        if self._shedding and wake == "none":
+            raise ConfigError("leading_edge = 'shedding' needs wake = 'free' or 'rigid' (the shed "
+                              "leading-edge vortices move with the flow)")
         self.core_growth = (
             DEFAULT_CORE_GROWTH if core_growth is None else float(core_growth)
         )
@@ -488,6 +505,13 @@ class VortexLatticeModel(AerodynamicModel):
                            - 0.5 * (s.nodes[0, 1:] + s.nodes[0, :-1]), axis=-1)
             for s in self.surfaces
         ]
+        # "shedding": per strip pi c_j f_j [m], the LESP's length scale (f_j from the strip's
+        # chordwise division: distances of its mid-strip nodes from the leading edge)
+        self._lesp_scales = []
+        for surface, chord in zip(self.surfaces, self._strip_chords, strict=True):
+            mid = 0.5 * (surface.nodes[:, 1:] + surface.nodes[:, :-1])  # (nc + 1, ns, 3)
+            along = np.linalg.norm(mid - mid[:1], axis=-1).T / chord[:, None]
+            self._lesp_scales.append(chord * shedding.first_panel_factor(along))
         self._state: VortexLatticeState | None = None
         self._placed: list[_Placed] = []
         self._matrix: FloatArray | None = None
@@ -507,10 +531,20 @@ class VortexLatticeModel(AerodynamicModel):
             self._mirror_request = None
         self.mirror_axis = int(mirror_axis)
         self.mirror_strict = bool(mirror_strict)
+        if self._shedding and self._mirror_request is not None:
+            # the leading-edge sheets are computed for every surface: no mirror solve
+            if self.mirror_strict:
+                raise ConfigError("mirror symmetry: not available with leading_edge = "
+                                  "'shedding' (use aerodynamics.symmetry = 'auto' or 'none')")
+            self._mirror_request = None
         #: The mirror symmetry in use (None: every surface computed), set by :meth:`start`
         #: and :meth:`restore` from the surfaces' placement; dropped by a non-strict model
         #: at the first step that is not symmetric.
         self.mirror: MirrorSymmetry | None = None
+        # "shedding": each strip's leading-edge speed [m/s] (all surfaces) and which strips
+        # shed, in the last step
+        self._sheet_speeds: list[FloatArray] = []
+        self._sheet_shedding: NDArray[np.bool_] = np.zeros(0, dtype=bool)
         # Tree of the older wake rows for the current step (None: direct sums), built in
         # _solve_circulation and reused by _flow_velocities (those rows do not change between).
         self._tree: SegmentTree | None = None
@@ -552,6 +586,8 @@ class VortexLatticeModel(AerodynamicModel):
             ],
             kinematics=list(kinematics),
         )
+        if self._shedding:
+            self._start_sheets(self._state)
         return [self._zero_loads(s, p) for s, p in zip(self.surfaces, self._placed, strict=True)]
 
     def step(self, time: float, kinematics: list[SurfaceKinematics]) -> list[SurfaceLoads]:
@@ -578,6 +614,8 @@ class VortexLatticeModel(AerodynamicModel):
         if self.mirror is not None:
             self._mirror_placement(float(time))
         self._advance_wakes(state, dt)
+        if self._shedding:
+            self._advance_sheets(state, dt)
         circulation = self._solve_circulation(state)
         rates = self._circulation_rates(state, float(time), circulation)
         state.history = [*state.history[-1:], (float(time), circulation)]
@@ -585,6 +623,8 @@ class VortexLatticeModel(AerodynamicModel):
         state.time = float(time)
         state.kinematics = list(kinematics)
         segment_velocity, wake_velocity = self._flow_velocities(state)
+        if self._shedding:
+            self._add_sheet_flow(state, segment_velocity, wake_velocity)
         state.previous_wake_velocity = state.wake_velocity
         state.previous_dt = dt
         state.wake_velocity = wake_velocity
@@ -652,6 +692,8 @@ class VortexLatticeModel(AerodynamicModel):
         self._setup_mirror(state.time)
         if self.mirror is not None:
             self._check_mirror_state(state)
+        if self._shedding and state.leading_edge_wakes is None:
+            self._start_sheets(state)  # a state saved without shedding: no sheets yet
 
     @property
     def time(self) -> float:
@@ -667,6 +709,49 @@ class VortexLatticeModel(AerodynamicModel):
     def wakes(self) -> list[Wake]:
         """Each surface's wake (inertial frame) at the last step."""
         return self._require_state().wakes
+
+    @property
+    def leading_edge_wakes(self) -> list[Wake]:
+        """Each surface's leading-edge sheet at the last step (``leading_edge = "shedding"``;
+        empty list otherwise), inertial frame: node row 0 on the first ring row's leading
+        segment, rows newest first (:mod:`papilio.aero.vlm.leading_edge_shedding`)."""
+        sheets = self._require_state().leading_edge_wakes
+        return [] if sheets is None else sheets
+
+    def leading_edge_suction_parameters(self) -> list[FloatArray]:
+        """Each strip's LESP at the last step (``leading_edge = "shedding"``).
+
+        ``Gamma_le / (U pi c f)`` with the leading-edge segment's net
+        circulation (first ring plus the sheet's attached segment) and the relative speed of
+        the solve (:mod:`papilio.aero.vlm.leading_edge_shedding`).
+
+        Returns
+        -------
+        list of numpy.ndarray
+            One (n_span,) array per surface; empty list for the other models or before a step.
+        """
+        state = self._require_state()
+        if not self._shedding or not self._sheet_speeds:
+            return []
+        assert state.leading_edge_wakes is not None
+        return [
+            shedding.strip_lesp(g[0] + w.strengths[0], u, scale)
+            for g, w, u, scale in zip(state.circulation, state.leading_edge_wakes,
+                                      self._sheet_speeds, self._lesp_scales, strict=True)
+        ]
+
+    def shedding_strips(self) -> list[NDArray[np.bool_]]:
+        """Which strips of each surface shed a leading-edge vortex in the last step.
+
+        Returns
+        -------
+        list of numpy.ndarray
+            One (n_span,) bool array per surface; empty list for the other models.
+        """
+        if not self._shedding or self._sheet_shedding.size == 0:
+            return []
+        return list(np.split(self._sheet_shedding, np.cumsum(
+            [s.n_span for s in self.surfaces])[:-1]))
 
     def placed_ring_nodes(self) -> list[FloatArray]:
         """Each surface's ring nodes [m] at the last step, inertial frame.
@@ -754,6 +839,8 @@ class VortexLatticeModel(AerodynamicModel):
         out = np.zeros_like(flat)
         for i in range(self.n_surfaces):
             self._add_lattice_velocity(flat, i, state.circulation[i], out)
+        for i in range(len(self.leading_edge_wakes)):
+            self._add_sheet_velocity(flat, i, self.bound_core_radius**2, 0.0, out)
         vel = out.T.reshape(pts.shape)
         return vel + self.freestream if include_freestream else vel
 
@@ -901,15 +988,8 @@ class VortexLatticeModel(AerodynamicModel):
         Row r of the current velocities is row r - 1 of the previous ones (one row was shed in
         between; rows dropped by the age limit are the far ones).
         """
-        current = state.wake_velocity[i]
-        displacement = current * dt
         previous = None if state.previous_wake_velocity is None else state.previous_wake_velocity[i]
-        if previous is None or state.previous_dt is None:
-            return displacement
-        m = min(current.shape[0] - 1, previous.shape[0])
-        ratio = dt / (2.0 * state.previous_dt)
-        displacement[1 : 1 + m] += dt * ratio * (current[1 : 1 + m] - previous[:m])
-        return displacement
+        return _ab2_displacement(state.wake_velocity[i], previous, dt, state.previous_dt)
 
     def _steady_trailing_wake(self, te: FloatArray, kin: SurfaceKinematics) -> Wake:
         """One ring row from the trailing edge far downstream (lumped vortex).
@@ -962,8 +1042,14 @@ class VortexLatticeModel(AerodynamicModel):
                     span, chord, self._wake_row_cores(wake)[1:], old_wake_velocity,
                 )
         rhs -= np.einsum("ji,ij->i", old_wake_velocity, all_normals)
-        with _one_blas_thread():
-            gamma = np.linalg.solve(matrix, rhs)
+        if self._shedding:
+            # the added-mass operator keeps the attached lattice's influence: the LESP rows'
+            # reduced matrix made the free flight's added mass indefinite (the thorax ran off
+            # 0.78 m within two steps of the release)
+            gamma, _ = self._solve_with_sheets(state, matrix, rhs, colloc_soa, all_normals)
+        else:
+            with _one_blas_thread():
+                gamma = np.linalg.solve(matrix, rhs)
         self._matrix = matrix
         circulation = []
         for s, surface in enumerate(self.surfaces):
@@ -1393,6 +1479,11 @@ class VortexLatticeModel(AerodynamicModel):
         strengths = np.concatenate([circulation, wake.strengths[:1]], axis=0)
         span_net, chord_net = net_segment_strengths(strengths)
         span_net, chord_net = span_net[: nc + 1], chord_net[:nc]
+        if self._shedding:
+            # the leading-edge sheet's attached segment lies on the leading-edge segment
+            sheet = self._require_state().leading_edge_wakes[s]  # type: ignore[index]
+            if sheet.n_rows:
+                span_net[0] = span_net[0] + sheet.strengths[0]
         span_mid, span_vec, chord_mid, chord_vec = segment_midpoints_and_vectors(placed.ring_nodes)
         v_span = self.freestream + induced[0] - kin.point_velocity(span_mid)
         v_chord = self.freestream + induced[1] - kin.point_velocity(chord_mid)
@@ -1445,3 +1536,203 @@ class VortexLatticeModel(AerodynamicModel):
             panel_points=placed.kinematics.to_inertial(surface.collocation),
             pressure_jump=np.zeros(shape),
         )
+
+    # ------------------------------------------------------------------ leading-edge sheets
+    def _start_sheets(self, state: VortexLatticeState) -> None:
+        """``"shedding"``: an empty leading-edge sheet on every surface."""
+        state.leading_edge_wakes = [Wake.empty(p.ring_nodes[0]) for p in self._placed]
+        state.leading_edge_wake_velocity = [
+            np.broadcast_to(self.freestream, w.nodes.shape).copy()
+            for w in state.leading_edge_wakes
+        ]
+        state.previous_leading_edge_wake_velocity = None
+
+    def _advance_sheets(self, state: VortexLatticeState, dt: float) -> None:
+        """Convect each leading-edge sheet (same integrator as the wakes) and shed a row."""
+        sheets = state.leading_edge_wakes
+        current = state.leading_edge_wake_velocity
+        assert sheets is not None and current is not None
+        previous = state.previous_leading_edge_wake_velocity
+        for i, placed in enumerate(self._placed):
+            displacement = _ab2_displacement(
+                current[i], None if previous is None else previous[i], dt, state.previous_dt)
+            shedding.shed_sheet_row(sheets[i], placed.ring_nodes[0], displacement, dt,
+                                    shedding.SHEET_SHED_FRACTION, self.max_wake_age)
+
+    def _sheet_lattice(self, s: int, row0_core_sq: float, floor_sq: float, first_row: int = 0
+                       ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Sheet s (its ring rows from ``first_row``) as a lattice: nodes (3, R+1, C+1), net
+        strengths, squared cores (the attached row 0 with ``row0_core_sq``, all >= floor)."""
+        sheet = self.leading_edge_wakes[s]
+        span, chord = net_segment_strengths(sheet.strengths[first_row:])
+        cores = self._sheet_row_cores(sheet)[first_row:]
+        if first_row == 0:
+            cores[0] = row0_core_sq
+        cores = np.maximum(cores, floor_sq)
+        nodes = np.ascontiguousarray(sheet.nodes[first_row:].transpose(2, 0, 1))
+        return nodes, span, chord, cores
+
+    def _sheet_row_cores(self, sheet: Wake) -> FloatArray:
+        """Squared core radius [m^2] of a leading-edge sheet's node rows: the wake's, and at
+        least the aged wake core (the smallest mean panel chord) on every free row."""
+        cores = self._wake_row_cores(sheet)
+        cores[1:] = np.maximum(cores[1:], self.aged_wake_core_radius**2)
+        return cores
+
+    def _add_sheet_velocity(self, targets: FloatArray, s: int, row0_core_sq: float,
+                            floor_sq: float, out: FloatArray) -> None:
+        """Add the velocity that sheet s induces at ``targets`` (3, M) to ``out``."""
+        sheet = self.leading_edge_wakes[s]
+        if sheet.n_rows == 0 or not np.any(sheet.strengths):
+            return
+        nodes, span, chord, cores = self._sheet_lattice(s, row0_core_sq, floor_sq)
+        lattice_velocities(targets, nodes, span, chord, cores, out)
+
+    def _solve_with_sheets(self, state: VortexLatticeState, matrix: FloatArray, rhs: FloatArray,
+                           colloc_soa: FloatArray, all_normals: FloatArray
+                           ) -> tuple[FloatArray, FloatArray]:
+        """The circulations under the LESP limit; returns them and the effective matrix.
+
+        ``rhs`` holds every known strength but the sheets'; the sheets' older rows are added
+        here, their newest rows are held or constrained
+        (:func:`papilio.aero.vlm.leading_edge_shedding.constrained_solve`).
+        """
+        sheets = state.leading_edge_wakes
+        assert sheets is not None
+        n_total = int(self._offsets[-1])
+        all_colloc = np.ascontiguousarray(colloc_soa.T)
+        core_sq = self.bound_core_radius**2
+        cross_sq = self.interaction_core_radius**2
+        older = np.zeros((3, n_total))
+        for s, sheet in enumerate(sheets):
+            if sheet.n_rows > 1 and np.any(sheet.strengths[1:]):
+                nodes, span, chord, cores = self._sheet_lattice(s, 0.0, 0.0, first_row=1)
+                lattice_velocities(colloc_soa, nodes, span, chord, cores, older)
+        rhs = rhs - np.einsum("ji,ij->i", older, all_normals)
+
+        def newest_influence() -> FloatArray:
+            blocks = []
+            for s, sheet in enumerate(sheets):
+                wake_cores = self._sheet_row_cores(sheet)
+                nodes = np.ascontiguousarray(sheet.nodes[:2])
+                block = np.empty((n_total, sheet.strengths.shape[1]))
+                ring_normal_influence(all_colloc, all_normals, nodes,
+                                      np.array([cross_sq, max(cross_sq, wake_cores[1])]), block)
+                own = slice(self._offsets[s], self._offsets[s + 1])
+                ring_normal_influence(self._placed[s].collocation, self._placed[s].normals,
+                                      nodes, np.array([core_sq, wake_cores[1]]), block[own])
+                blocks.append(block)
+            return np.concatenate(blocks, axis=1)
+
+        le_columns = np.concatenate([
+            self._offsets[s] + np.arange(surface.n_span)
+            for s, surface in enumerate(self.surfaces)
+        ]).astype(np.int64)
+        speeds = []
+        for placed in self._placed:
+            nodes = placed.ring_nodes[0]
+            mid = 0.5 * (nodes[1:] + nodes[:-1])
+            relative = self.freestream - placed.kinematics.point_velocity(mid)
+            speeds.append(np.linalg.norm(relative, axis=-1))
+
+        def solve(a: FloatArray, b: FloatArray) -> FloatArray:
+            with _one_blas_thread():
+                return np.linalg.solve(a, b)
+
+        gamma, newest, shed, effective = shedding.constrained_solve(
+            solve, matrix, rhs, le_columns, np.concatenate([w.strengths[0] for w in sheets]),
+            newest_influence, np.concatenate(speeds), np.concatenate(self._lesp_scales),
+            self.leading_edge.lesp_critical,
+        )
+        start = 0
+        for sheet in sheets:
+            n = sheet.strengths.shape[1]
+            sheet.strengths[0] = newest[start : start + n]
+            start += n
+        self._sheet_speeds = speeds
+        self._sheet_shedding = shed
+        return gamma, effective
+
+    def _add_sheet_flow(self, state: VortexLatticeState,
+                        segment_velocity: list[tuple[FloatArray, FloatArray]],
+                        wake_velocity: list[FloatArray]) -> None:
+        """Add the sheets' induction to the bound segments' and wake nodes' velocities (in
+        place) and store the sheet nodes' velocities (free: every lattice's induction plus the
+        free stream; rigid: the free stream)."""
+        sheets = state.leading_edge_wakes
+        assert sheets is not None
+        core_sq = self.bound_core_radius**2
+        cross_sq = self.interaction_core_radius**2
+        node_floor = max(self.wake_core_radius**2, cross_sq)
+        active = [s for s, w in enumerate(sheets) if w.n_rows and np.any(w.strengths)]
+        for r, placed in enumerate(self._placed):
+            if not active:
+                break
+            span_mid, _, chord_mid, _ = segment_midpoints_and_vectors(placed.ring_nodes)
+            targets = np.ascontiguousarray(
+                np.concatenate([span_mid.reshape(-1, 3), chord_mid.reshape(-1, 3)]).T)
+            induced = np.zeros_like(targets)
+            for s in active:
+                self._add_sheet_velocity(targets, s, core_sq if r == s else cross_sq,
+                                         0.0 if r == s else cross_sq, induced)
+            v_span, v_chord = segment_velocity[r]
+            n_span = v_span.shape[0] * v_span.shape[1]
+            v_span += induced[:, :n_span].T.reshape(v_span.shape)
+            v_chord += induced[:, n_span:].T.reshape(v_chord.shape)
+        state.previous_leading_edge_wake_velocity = state.leading_edge_wake_velocity
+        if self.wake_model != "free":
+            state.leading_edge_wake_velocity = [
+                np.broadcast_to(self.freestream, w.nodes.shape).copy() for w in sheets]
+            return
+        if active:
+            te_targets = np.ascontiguousarray(
+                np.concatenate([w.nodes.reshape(-1, 3) for w in state.wakes]).T)
+            te_induced = np.zeros_like(te_targets)
+            for s in active:
+                self._add_sheet_velocity(te_targets, s, node_floor, node_floor, te_induced)
+            start = 0
+            for i, wake in enumerate(state.wakes):
+                n = wake.nodes.shape[0] * wake.nodes.shape[1]
+                wake_velocity[i] = wake_velocity[i] + te_induced[:, start : start + n].T.reshape(
+                    wake.nodes.shape)
+                start += n
+        targets = np.ascontiguousarray(np.concatenate([w.nodes.reshape(-1, 3) for w in sheets]).T)
+        induced = np.zeros_like(targets)
+        tree = self._tree
+        for s in range(self.n_surfaces):
+            nodes, span, chord, cores = self._combined_lattice(
+                s, state.circulation[s], None if tree is None else 1)
+            lattice_velocities(targets, nodes, span, chord, np.maximum(cores, node_floor),
+                               induced)
+        if tree is not None:
+            tree_velocities(tree, targets, induced, self._tree_parameters)
+        for s in active:
+            self._add_sheet_velocity(targets, s, node_floor, node_floor, induced)
+        velocities = []
+        start = 0
+        for sheet in sheets:
+            n = sheet.nodes.shape[0] * sheet.nodes.shape[1]
+            v = induced[:, start : start + n].T.reshape(sheet.nodes.shape) + self.freestream
+            # the edge row leaves with the free stream alone (the edge's relative wind): the
+            # attached flow's velocity at a sharp edge runs along the plate, and a sheet shed
+            # along it lies on the panels and rolls up through them
+            v[0] = self.freestream
+            velocities.append(v)
+            start += n
+        state.leading_edge_wake_velocity = velocities
+
+
+def _ab2_displacement(current: FloatArray, previous: FloatArray | None, dt: float,
+                      previous_dt: float | None) -> FloatArray:
+    """Displacement [m] of a wake's or sheet's nodes over dt: variable-step AB2, Euler where new.
+
+    Row r of ``current`` is row r - 1 of ``previous`` (one row was shed in between; rows
+    dropped since are the far ones).
+    """
+    displacement = current * dt
+    if previous is None or previous_dt is None:
+        return displacement
+    m = min(current.shape[0] - 1, previous.shape[0])
+    ratio = dt / (2.0 * previous_dt)
+    displacement[1 : 1 + m] += dt * ratio * (current[1 : 1 + m] - previous[:m])
+    return displacement
