@@ -11,6 +11,7 @@ Usage::
     python benchmarks/butterfly_flap.py [--mesh 4x8 --mesh 8x16] [--flaps 3]
                                         [--profile FILE] [--tree auto|direct|tree]
                                         [--precision double|mixed]
+                                        [--symmetry auto|mirror|none]
 
 prints one line per mesh::
 
@@ -19,7 +20,9 @@ prints one line per mesh::
 ``--profile FILE`` writes a cProfile of the timed runs (read it with ``python -m pstats``);
 ``--tree`` overrides the case's ``aerodynamics.wake_solver`` (default ``auto``);
 ``--precision mixed`` convects the wake with the float32 kernel
-(``VortexLatticeModel(wake_precision="mixed")``; default ``double``, as a case runs).
+(``VortexLatticeModel(wake_precision="mixed")``; default ``double``);
+``--symmetry`` overrides the case's ``aerodynamics.symmetry`` (default ``auto``: this
+symmetric flight computes the right wing and mirrors it; ``none`` computes both).
 """
 
 from __future__ import annotations
@@ -37,12 +40,15 @@ CASE = Path(__file__).resolve().parent.parent / "cases" / "yokoyama2013_prescrib
 
 
 def flap_times(n_chord: int, n_span: int, flaps: int, wake_solver: str | None = None,
-               precision: str = "double") -> tuple[int, list[float]]:
+               precision: str = "double", symmetry: str | None = None
+               ) -> tuple[int, list[float]]:
     """Run the case on an n_chord x n_span mesh per wing; (bound panels, seconds per flap)."""
     case = load_case(CASE).with_flaps(flaps)
     aero = replace(case.aerodynamics, n_chord=n_chord, n_span=n_span)
     if wake_solver is not None:
         aero = replace(aero, wake_solver=wake_solver)
+    if symmetry is not None:
+        aero = replace(aero, symmetry=symmetry)
     case = replace(case, aerodynamics=aero)
     sim = Simulation(case)
     sim.aero.wake_precision = precision  # read every step
@@ -65,15 +71,19 @@ def main() -> None:
                         help="wake velocity solver (default: the case's)")
     parser.add_argument("--precision", default="double", choices=("double", "mixed"),
                         help="arithmetic of the wake-convection kernel (default double)")
+    parser.add_argument("--symmetry", default=None, choices=("auto", "mirror", "none"),
+                        help="mirror symmetry of the lattice (default: the case's, auto)")
     args = parser.parse_args()
     meshes = args.mesh or ["4x8", "8x16"]
-    flap_times(2, 2, 1, args.tree, args.precision)  # compile (or load) the kernels before timing
+    # compile (or load) the kernels before timing
+    flap_times(2, 2, 1, args.tree, args.precision, args.symmetry)
     profiler = cProfile.Profile() if args.profile else None
     for mesh in meshes:
         nc, ns = (int(x) for x in mesh.lower().split("x"))
         if profiler is not None:
             profiler.enable()
-        panels, times = flap_times(nc, ns, args.flaps, args.tree, args.precision)
+        panels, times = flap_times(nc, ns, args.flaps, args.tree, args.precision,
+                                   args.symmetry)
         if profiler is not None:
             profiler.disable()
         print(f"papilio panels={panels} s_per_flap={times[-1]:.3f}", flush=True)

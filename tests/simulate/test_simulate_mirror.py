@@ -71,3 +71,15 @@ def test_mirrored_prescribed_flight_equals_the_full_computation() -> None:
     assert compared > 10
     force = np.asarray(runs["auto"]["aero_force"].values)
     assert np.all(force[:, 2] == 0.0)  # no side force at all: symmetric by construction
+
+
+def test_wake_precision_key_reaches_the_lattice(tmp_path: Path) -> None:
+    text = (CASES / "yokoyama2013_prescribed.toml").read_text()
+    path = tmp_path / "case.toml"
+    path.write_text(text.replace('[aerodynamics]\n', '[aerodynamics]\nwake_precision = "mixed"\n',
+                                 1))
+    assert Simulation(load_case(path)).aero.wake_precision == "mixed"
+    path.write_text(text.replace('[aerodynamics]\n', '[aerodynamics]\nwake_precision = "half"\n',
+                                 1))
+    with pytest.raises(ConfigError, match="aerodynamics.wake_precision"):
+        load_case(path)

@@ -49,6 +49,7 @@ which tests check against this validator). Layout (``cases/*.toml``)::
     wake_tree_tolerance = 1e-4              # tree code's relative accuracy (vlm)
     symmetry = "auto"                       # auto | mirror | none: compute one wing and
                                             #   mirror it (vlm; see papilio.aero.vlm.mirror)
+    wake_precision = "double"               # double | mixed: wake convection arithmetic (vlm)
     [time]
     flaps = 3                               # simulated flaps (free flight: after release)
     steps_per_flap = 100                    # or dt_s; dt must be <= T / 10
@@ -105,7 +106,7 @@ from typing import Any
 from papilio.aero.ibm.config import NS_KEYS, parse_navier_stokes
 from papilio.aero.vlm.leading_edge import LEADING_EDGE_MODELS
 from papilio.aero.vlm.mirror import SYMMETRY_MODES
-from papilio.aero.vlm.wake import WAKE_SOLVERS
+from papilio.aero.vlm.wake import WAKE_PRECISIONS, WAKE_SOLVERS
 from papilio.errors import ConfigError
 from papilio.kinematics import FourierSeries, kinematics_from_mapping
 from papilio.morphology import Butterfly, available_presets, preset_data
@@ -372,7 +373,7 @@ def _aero(table: Mapping[str, Any]) -> AeroConfig:
                                 "added_mass_stabilization", "wake_eddy_viscosity_factor",
                                 "wake_solver", "wake_tree_tolerance", *NS_KEYS,
                                 "leading_edge", "lesp_critical", "intersections",
-                                "wake_core_radius_m", "symmetry"])
+                                "wake_core_radius_m", "symmetry", "wake_precision"])
     d = AeroConfig()
     model = _choice(table, p, "model", d.model, AERO_MODELS)
     wake = _choice(table, p, "wake", d.wake, WAKE_MODELS)
@@ -416,6 +417,7 @@ def _aero(table: Mapping[str, Any]) -> AeroConfig:
         wake_core_radius=(v.get_float(table, p, "wake_core_radius_m", positive=True, unit="m")
                           if "wake_core_radius_m" in table else None),
         symmetry=_choice(table, p, "symmetry", d.symmetry, SYMMETRY_MODES),
+        wake_precision=_choice(table, p, "wake_precision", d.wake_precision, WAKE_PRECISIONS),
         **flags,
     )
 

@@ -25,7 +25,7 @@ from typing import Any
 from papilio.aero.ibm.config import NavierStokesConfig
 from papilio.aero.vlm.leading_edge import LEADING_EDGE_MODELS
 from papilio.aero.vlm.mirror import SYMMETRY_MODES
-from papilio.aero.vlm.wake import WAKE_SOLVERS
+from papilio.aero.vlm.wake import WAKE_PRECISIONS, WAKE_SOLVERS
 from papilio.kinematics.catalog import LAWS
 from papilio.simulate import config as cfg
 from papilio.simulate.aero_setup import AERO_MODELS, WAKE_MODELS
@@ -310,6 +310,9 @@ SECTIONS: tuple[Section, ...] = (
                 "symmetric by construction (tethered, prescribed, longitudinal free flight, "
                 "prescribed feathering); mirror: always (an asymmetric step stops the run); "
                 "none: both wings computed"),
+        Key("wake_precision", "string", "AeroConfig.wake_precision", allowed=WAKE_PRECISIONS,
+            doc="vlm only: double, or mixed (float32 per-segment arithmetic of the free wake's "
+                "convection, 1.25-1.3x faster; docs/performance.md)"),
         Key("leading_edge", "string", "AeroConfig.leading_edge", allowed=LEADING_EDGE_MODELS),
         Key("lesp_critical", "float", "AeroConfig.lesp_critical", positive=True, upper=10.0),
         Key("intersections", "string", "AeroConfig.intersections",

@@ -739,13 +739,18 @@ def make_aero_model(*args: Any, **kwargs: Any):  # noqa: ANN201 - an Aerodynamic
     return factory(*args, **kwargs)
 
 
-def flyer_aero_model(cfg: FlyerConfig):  # noqa: ANN201 - an AerodynamicModel
+def flyer_aero_model(cfg: FlyerConfig, mirror: bool = False):  # noqa: ANN201 - an AerodynamicModel
     """The case's aerodynamics model on the two wings, in still air.
 
     Parameters
     ----------
     cfg
         A validated case.
+    mirror
+        The panel method computes the right wing and reflects it in the symmetry plane
+        (world y = 0) for the left (:mod:`papilio.aero.vlm.mirror`): for a flyer whose body
+        stays in that plane (prescribed motion; symmetric flapping is the only kind). Should
+        the wings stop being mirror images, the model computes both from then on.
 
     Returns
     -------
@@ -759,6 +764,8 @@ def flyer_aero_model(cfg: FlyerConfig):  # noqa: ANN201 - an AerodynamicModel
                 "force_axes": cfg.aero.force_axes, "elements": cfg.aero.elements}
     elif cfg.aero.model == "vlm":
         opts = {"leading_edge": cfg.aero.leading_edge, "lesp_critical": cfg.aero.lesp_critical}
+        if mirror:  # surfaces (right, left): the left the image of the right across y = 0
+            opts.update(mirror=[(1, 0)], mirror_axis=1, mirror_strict=False)
     return make_aero_model(cfg.aero.model, wing_surfaces(cfg.wing), cfg.flight.density_kg_m3,
                            np.zeros(3), wake=cfg.aero.wake, options=opts, key="aero.model")
 
@@ -820,7 +827,9 @@ def flyer_loop(
     cfg = (cfg or FlyerConfig()).validate()
     kin = flyer_kinematics(cfg)
     system = flyer_system()
-    coupling = AeroCoupling(system, flyer_aero_model(cfg), surfaces=WING_BODIES)
+    # a body that is not free stays in the symmetry plane: the panel method mirrors one wing
+    aero = flyer_aero_model(cfg, mirror=not tuple(free))
+    coupling = AeroCoupling(system, aero, surfaces=WING_BODIES)
     return StepLoop(system, coupling, kin, Partition.from_free(system.n, tuple(free)),
                     kin.period / cfg.run.steps_per_cycle, extra_forces=extra_forces,
                     integrator=integrator, limits=limits or flyer_limits())

@@ -130,7 +130,7 @@ def cycle_means(cfg: FlyerConfig) -> CycleMeans:
     """
     cfg = cfg.validate()
     kin = flyer_kinematics(cfg)
-    model = flyer_aero_model(cfg)
+    model = flyer_aero_model(cfg, mirror=True)  # prescribed, symmetric motion
     n = cfg.run.steps_per_cycle
     dt = kin.period / n
     total = n * cfg.run.cycles

@@ -112,6 +112,11 @@ class AeroConfig:
         (default: used where the flight is mirror-symmetric by construction,
         :func:`papilio.simulate.runs.mirror_symmetric`), ``"mirror"`` (always; a step whose
         wings are not mirror images stops the run with a ConfigError) or ``"none"``.
+    wake_precision
+        Arithmetic of the free wake's convection velocities (vortex lattice): ``"double"``
+        (default) or ``"mixed"`` (float32 per-segment arithmetic, 1.25-1.3x faster per flap;
+        see ``wake_precision`` of :class:`papilio.aero.vlm.VortexLatticeModel` and
+        docs/performance.md for the load differences it makes).
     intersections
         What a vortex-lattice run does when two wings (or a wing and a body) pass through
         each other: ``"warn"`` (one warning with the time and depth, default), ``"error"``
@@ -138,6 +143,7 @@ class AeroConfig:
     wake_core_radius: float | None = None
     intersections: str = "warn"
     symmetry: str = "auto"
+    wake_precision: str = "double"
 
 
 @dataclass(frozen=True)

@@ -146,6 +146,7 @@ class Simulation:
                 options = {"core_growth": core_growth_rate(a.wake_eddy_viscosity_factor,
                                                            case.flow.kinematic_viscosity),
                            "wake_solver": a.wake_solver,
+                           "wake_precision": a.wake_precision,
                            "wake_tree_tolerance": a.wake_tree_tolerance,
                            "leading_edge": a.leading_edge, "lesp_critical": a.lesp_critical,
                            "wake_core_radius": core,

@@ -345,10 +345,14 @@ class VortexLatticeModel(AerodynamicModel):
         :func:`~papilio.aero.vlm.kernels.lattice_velocities_mixed`: a relative ~1e-6 of the
         local velocity, the prescribed butterfly's flap 1.3x cheaper, its loads within 5e-5
         of their amplitude; docs/performance.md). The loads, the circulation and
-        :meth:`induced_velocity` are float64 either way. Why not the default: float32
-        rounding breaks a mirror-symmetric pair's symmetry at ~1e-6 of the lift instead of
-        round-off (``tests/verification/test_verification_symmetry.py`` asks for 1e-12), and
-        the symmetric 15-DOF flight then leaves its symmetric subspace sooner.
+        :meth:`induced_velocity` are float64 either way. Why not the default: computing
+        both wings, float32 rounding breaks a mirror-symmetric pair's symmetry at ~1e-6 of
+        the lift instead of round-off (``tests/verification/test_verification_symmetry.py``
+        asks for 1e-12), and the symmetric 15-DOF flight then leaves its symmetric subspace
+        sooner. With ``mirror`` the symmetry stays exact, and the prescribed butterfly's
+        loads move by 9e-8 of their amplitude in three flaps, but the tethered individual
+        A's wake (its wings sweep through it) amplifies the float32 differences to 7e-4 of
+        the amplitude (docs/performance.md): an opt-in for flights known to tolerate it.
     core_growth
         Growth rate [m^2/s] of the wake cores' squared radius with age:
         ``rc(age)^2 = wake_core_radius^2 + core_growth * age`` (Lamb-Oseen diffusion,

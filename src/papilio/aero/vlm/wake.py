@@ -18,6 +18,9 @@ FloatArray = NDArray[np.float64]
 WAKE_MODELS = ("free", "rigid", "none")
 #: How the older wake rows' velocities are summed (``VortexLatticeModel(wake_solver=...)``).
 WAKE_SOLVERS = ("auto", "direct", "tree")
+#: Arithmetic of the free wake's convection velocities
+#: (``VortexLatticeModel(wake_precision=...)``).
+WAKE_PRECISIONS = ("double", "mixed")
 
 
 @dataclass
