@@ -63,6 +63,22 @@ def test_the_flyer_case_keys_of_the_leading_edge() -> None:
         config_from_dict({"aero": {"leading_edge": "normal"}})
 
 
+def test_the_flyer_wake_age_reaches_the_panel_method() -> None:
+    """aero.max_wake_age_periods (panel method) becomes the lattice's wake age in seconds,
+    periods of the crank (1 / crank_hz); none by default; refused when not positive or with
+    the quasi-steady model."""
+    from papilio.mechanism.flyer import flyer_aero_model
+
+    assert flyer_aero_model(config_from_dict({"aero": {"model": "vlm"}})).max_wake_age is None
+    cfg = config_from_dict({"aero": {"model": "vlm", "max_wake_age_periods": 2.5},
+                            "mechanism": {"crank_hz": 5.0}})
+    assert flyer_aero_model(cfg).max_wake_age == pytest.approx(2.5 / 5.0, rel=1e-15)
+    with pytest.raises(ConfigError, match="aero.max_wake_age_periods"):
+        config_from_dict({"aero": {"model": "vlm", "max_wake_age_periods": 0.0}})
+    with pytest.raises(ConfigError, match="aero.max_wake_age_periods = 2.0.*quasi_steady"):
+        config_from_dict({"aero": {"max_wake_age_periods": 2.0}})
+
+
 @pytest.mark.slow
 def test_each_leading_edge_model_runs_and_the_default_stands_against_li2025() -> None:
     """Every leading-edge model runs the flyer (finite means, the run records its model);

@@ -227,6 +227,13 @@ class AeroConfig:
     lesp_critical
         Panel method with ``leading_edge = "lesp"``: the critical leading-edge suction
         parameter.
+    max_wake_age_periods
+        Panel method: wake rows older than this many flapping periods are dropped (``None``,
+        the default: the whole wake is kept, as the butterfly's ``[aerodynamics]`` does).
+        At 0.5 m/s and 6 Hz the flyer's wake moves only 0.56 semi-spans per period, so it
+        stays near the wings and its cost per step grows with every period kept; a limit of
+        a few periods makes long runs (enough periods for the loads to become periodic)
+        affordable, with the effect measured in docs/aerodynamics.md.
     """
 
     model: str = "quasi_steady"
@@ -237,6 +244,7 @@ class AeroConfig:
     elements: str = "strips"
     leading_edge: str = FLYER_LEADING_EDGE
     lesp_critical: float = DEFAULT_LESP_CRITICAL
+    max_wake_age_periods: float | None = None
 
 
 @dataclass(frozen=True)
@@ -331,6 +339,7 @@ _CHECKS: dict[str, dict[str, tuple[Callable[..., Any], dict[str, Any]]]] = {
         "elements": (v.get_choice, {"allowed": ELEMENTS}),
         "leading_edge": (v.get_choice, {"allowed": LEADING_EDGE_MODELS}),
         "lesp_critical": (v.get_float, {"positive": True}),
+        "max_wake_age_periods": (v.get_float, {"positive": True, "unit": "periods"}),
     },
     "run": {
         "steps_per_cycle": (v.get_int, {"lower": 8}),
@@ -402,7 +411,7 @@ def config_from_dict(data: Mapping[str, Any]) -> FlyerConfig:
     else:
         # the quasi-steady model has no leading-edge option: a changed one would be ignored
         d = AeroConfig()
-        for key in ("leading_edge", "lesp_critical"):
+        for key in ("leading_edge", "lesp_critical", "max_wake_age_periods"):
             if getattr(a, key) != getattr(d, key):
                 raise ConfigError(f"aero.{key} = {getattr(a, key)!r}: a panel-method option; "
                                   f"aero.model = 'quasi_steady' needs the default "
@@ -766,8 +775,10 @@ def flyer_aero_model(cfg: FlyerConfig, mirror: bool = False):  # noqa: ANN201 - 
         opts = {"leading_edge": cfg.aero.leading_edge, "lesp_critical": cfg.aero.lesp_critical}
         if mirror:  # surfaces (right, left): the left the image of the right across y = 0
             opts.update(mirror=[(1, 0)], mirror_axis=1, mirror_strict=False)
+    age = cfg.aero.max_wake_age_periods
     return make_aero_model(cfg.aero.model, wing_surfaces(cfg.wing), cfg.flight.density_kg_m3,
-                           np.zeros(3), wake=cfg.aero.wake, options=opts, key="aero.model")
+                           np.zeros(3), wake=cfg.aero.wake, options=opts, key="aero.model",
+                           max_wake_age=None if age is None else age / cfg.mechanism.crank_hz)
 
 
 def flyer_limits() -> DivergenceLimits:
