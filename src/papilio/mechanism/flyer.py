@@ -1148,8 +1148,10 @@ def config_to_dict(cfg: FlyerConfig) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``{section: {key: value}}``.
+        ``{section: {key: value}}``; keys whose value is ``None`` (TOML has no null: the key
+        left out means the default) are omitted.
     """
     d = asdict(cfg)
     d["mechanism"]["lengths_mm"] = list(d["mechanism"]["lengths_mm"])
-    return d
+    return {s: ({k: v for k, v in t.items() if v is not None} if isinstance(t, dict) else t)
+            for s, t in d.items()}
