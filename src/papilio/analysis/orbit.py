@@ -136,7 +136,9 @@ class PeriodicOrbit:
             "residual": dict(zip(pm.state_names, map(float, result.residual), strict=True)),
             "state_scales": dict(zip(pm.state_names, map(float, pm.scales), strict=True)),
             "flights": result.flights,
+            "rejected_crossing": result.rejected,
             "wall_s": result.wall_s,
+            "flights_cpu_s": result.flights_cpu_s,
             "period_s": pm.period,
             "history": result.history,
         }

@@ -166,6 +166,8 @@ class Flight:
     diverged
         None, or the message of the divergence (the run left the case's limits; ``state`` is
         then the last good instant).
+    cpu_s
+        CPU time [s] of the process that flew it (the trim's CPU-time account).
     """
 
     state: FloatArray
@@ -177,6 +179,7 @@ class Flight:
     states: FloatArray = field(default_factory=lambda: np.empty((0, 0)))
     x_t: FloatArray = field(default_factory=lambda: np.empty(0))
     diverged: str | None = None
+    cpu_s: float = 0.0
 
 
 def energy_loss(sim: Simulation, samples: Sequence[Any]) -> float:
@@ -346,6 +349,89 @@ class PeriodMap:
         return SimulationState(loop=loop, aero=self.base.aero, aero_model=self.base.aero_model,
                                case=identity, meta=meta)
 
+    def crossings(self, p: ArrayLike) -> list[str]:
+        """Where the joint kinematics ``p`` make the plates cross (empty: they do not).
+
+        The check of every vortex-lattice run (:mod:`papilio.simulate.intersection`: the two
+        wings through each other or past the thorax's sagittal plane, a wing into the
+        abdomen or the thorax), over one period of the joint motion; it depends on ``p``
+        only. Empty for the aerodynamics models whose wings do not see each other
+        (quasi-steady).
+
+        Parameters
+        ----------
+        p : array_like
+            Parameters [rad].
+
+        Returns
+        -------
+        list of str
+            One message per crossing pair.
+        """
+        import warnings
+
+        from papilio.simulate import Simulation
+
+        case = self.case_for(p)
+        case = replace(case, free_flight=replace(case.free_flight, initial_state=None),
+                       aerodynamics=replace(case.aerodynamics, intersections="warn"))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return [r.message() for r in Simulation(case).intersections]
+
+    def sagittal_clearance(self, p: ArrayLike, samples: int | None = None) -> float:
+        """Smallest distance [m] of the wings' nodes from the thorax's sagittal plane.
+
+        Over one period of the joint motion ``p`` (sampled at the case's step), signed:
+        positive while every node of each wing stays on its own joint's side, negative by how
+        far the deepest node passes it (:func:`papilio.simulate.intersection.sagittal_crossing`
+        without its touching tolerance). For this bilaterally symmetric flight a wing past the
+        plane is inside its mirror image, the other wing, so this one continuous number
+        measures how near the wings are to crossing; the orbit search keeps it above a margin
+        (:mod:`papilio.analysis.trim`, "Crossing wings"). ``+inf`` without a lattice (the
+        quasi-steady strips do not see each other).
+
+        Parameters
+        ----------
+        p : array_like
+            Parameters [rad].
+        samples : int, optional
+            Instants per period (default the case's steps per flap).
+
+        Returns
+        -------
+        float
+            The clearance [m].
+        """
+        import warnings
+
+        from papilio.simulate import Simulation
+        from papilio.simulate.runs import WING_BODIES
+
+        if self.case.aerodynamics.model != "vlm":
+            return float("inf")
+        case = self.case_for(p)
+        case = replace(case, free_flight=replace(case.free_flight, initial_state=None),
+                       aerodynamics=replace(case.aerodynamics, intersections="ignore"))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            sim = Simulation(case)
+        grids = [(n, np.asarray(sf.nodes).reshape(-1, 3))
+                 for n, sf in zip(WING_BODIES, sim.aero.surfaces, strict=False)]
+        n = int(samples or case.time.steps_per_flap)
+        worst = float("inf")
+        for t in self.period * np.arange(n) / n:
+            q, qd, _ = sim.motion.evaluate(float(t))
+            states = sim.system.body_states(q, qd, frame="lab")
+            mid = states["thorax"]
+            lateral = mid.rotation[:, 1]
+            for name, nodes in grids:
+                st = states[name]
+                placed = st.position + nodes @ st.rotation.T
+                side = float(np.sign((st.position - mid.position) @ lateral))
+                worst = min(worst, float((side * ((placed - mid.position) @ lateral)).min()))
+        return worst
+
     def simulation(self, x: ArrayLike, p: ArrayLike, periods: int = 1) -> Simulation:
         """A simulation restored at ``state_at(x, p)``, ready to fly ``periods`` periods.
 
@@ -397,6 +483,9 @@ class PeriodMap:
             ``diverged`` set (and the state the last good one) when the flight left the
             case's limits (``free_flight.max_displacement_m``, ``max_attitude_deg``).
         """
+        import time
+
+        cpu = time.process_time()
         p = self.p0 if p is None else np.asarray(p, dtype=float)
         sim = self.simulation(x, p, periods)
         diverged = None
@@ -408,7 +497,8 @@ class PeriodMap:
         loss = energy_loss(sim, recs)
         out = Flight(state=body_state(sim.loop.q, sim.loop.qd, self.state_names),
                      q=sim.loop.q.copy(), qd=sim.loop.qd.copy(), energy_loss=loss,
-                     time=float(sim.loop.t), diverged=diverged)
+                     time=float(sim.loop.t), diverged=diverged,
+                     cpu_s=time.process_time() - cpu)
         if trajectory:
             out.times = np.array([r.t for r in recs])
             out.states = np.array([body_state(r.q, r.qd, self.state_names) for r in recs])

@@ -51,6 +51,32 @@ when ``max |r_i| <= tolerance``.
 Phase 2 (``energy_weight > 0``): :func:`scipy.optimize.minimize` (SLSQP) of ``J`` subject to
 ``w r = 0`` (same Jacobians).
 
+Crossing wings
+--------------
+With a vortex lattice the two wings must not pass through each other or the thorax's sagittal
+plane (:mod:`papilio.simulate.intersection`: the loads are meaningless there), and the search
+moves the stroke: individual B's lattice search raised the flapping angle until the wings
+crossed at the top of the stroke. Two rules, both on the joint kinematics alone (no flight):
+
+* a constraint residual: one more entry ``max(0, -c) / CLEARANCE_SCALE`` with ``c`` the wings'
+  clearance from the thorax's sagittal plane over the period
+  (:meth:`papilio.analysis.periodic.PeriodMap.sagittal_clearance`, continuous in the
+  parameters; for this symmetric flight a wing past the plane is inside the other wing), so
+  the solver slides along the boundary instead of stopping at it; convergence needs it
+  within the tolerance too (a wing at most ``tolerance * 0.02 mm`` past the plane);
+* a barrier: a point whose kinematics the run's own check reports crossing
+  (:meth:`papilio.analysis.periodic.PeriodMap.crossings`: wings through each other, past the
+  sagittal plane, into a body, beyond the touching tolerance) is not flown: its residual is
+  :data:`CROSSING_PENALTY` in every state, which the trust-region solver rejects like any step
+  that does not reduce the residual; a forward-difference column that would cross is taken
+  backwards; Broyden updates skip such points.
+
+So the orbit found never crosses (the start must not either). Why not parameter bounds: the
+crossing depends on a combination (mean plus amplitude of the flapping angle, the lead-lag and
+feathering), not on one parameter. With the barrier alone the search stalled on the boundary
+(every step of the lumped-vortex search of B crossed, residual 9 for 9 iterations).
+``avoid_crossing=False`` turns both off.
+
 The wake
 --------
 Each flight starts from the map's base state (wake included; see
@@ -89,6 +115,12 @@ DEFAULT_PARAMETERS: tuple[str, ...] = ("beta.C0", "beta.C1", "theta_a.C0", "eta.
 PARAMETER_SCALE = 0.01
 #: Bound [rad] of the parameters' change from the case's values.
 PARAMETER_BOUND = 0.35
+#: Scaled residual of every state at a point whose kinematics make the plates cross (module
+#: docstring, "Crossing wings"): far above any flown residual, so the solver rejects the step.
+CROSSING_PENALTY = 1e6
+#: Scale [m] of the wings' sagittal-plane clearance residual (module docstring): a wing 0.02 mm
+#: past the plane weighs as much as a periodicity error at its tolerance.
+CLEARANCE_SCALE = 2e-5
 #: ``progress(iteration, residual_norm, cost_J, energy_loss_J, stage)``.
 Progress = Callable[[int, float, float, float, str], None]
 
@@ -122,6 +154,10 @@ class TrimResult:
         ``energy_loss_J``.
     converged
         Whether ``max |residual| <= tolerance``.
+    rejected
+        Points not flown because their kinematics make the plates cross (module docstring).
+    flights_cpu_s
+        CPU time [s] of the search's flights, summed over the processes that flew them.
     """
 
     pmap: PeriodMap
@@ -135,6 +171,8 @@ class TrimResult:
     wall_s: float
     history: list[dict[str, Any]] = field(default_factory=list)
     converged: bool = False
+    rejected: int = 0
+    flights_cpu_s: float = 0.0
 
     @property
     def residual_norm(self) -> float:
@@ -153,7 +191,7 @@ class _Problem:
                  weights: FloatArray, energy_weight: float, fd_step: float, tolerance: float,
                  progress: Progress | None, stage: str, counter: dict[str, int],
                  history: list[dict[str, Any]], refresh: int = 1,
-                 bound: float = PARAMETER_BOUND) -> None:
+                 bound: float = PARAMETER_BOUND, avoid_crossing: bool = True) -> None:
         self.pmap, self.pool = pmap, pool
         self.x_ref, self.p_ref = x_ref, p_ref
         m = len(pmap.state_names)
@@ -171,6 +209,21 @@ class _Problem:
         self.bound = float(bound)
         self._cache: dict[bytes, Flight] = {}
         self.best: tuple[float, FloatArray] | None = None
+        self.avoid_crossing = bool(avoid_crossing) and hasattr(pmap, "crossings")
+        self._crossing: dict[bytes, bool] = {}
+        self.constrained = bool(avoid_crossing) and hasattr(pmap, "sagittal_clearance") \
+            and np.isfinite(pmap.sagittal_clearance(self.p_ref))
+        self._clearance: dict[bytes, float] = {}
+
+    def clearance_residual(self, z: FloatArray) -> FloatArray:
+        """The constraint entry ``max(0, -c) / CLEARANCE_SCALE`` (empty when unconstrained)."""
+        if not self.constrained:
+            return np.empty(0)
+        _, p = self.point(z)
+        key = p.tobytes()
+        if key not in self._clearance:
+            self._clearance[key] = float(self.pmap.sagittal_clearance(p))
+        return np.array([max(0.0, -self._clearance[key]) / CLEARANCE_SCALE])
 
     # unknowns <-> (x, p)
     def point(self, z: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -180,20 +233,37 @@ class _Problem:
         p = self.p_ref + z[k:] * PARAMETER_SCALE
         return x, p
 
-    def _flights(self, zs: Sequence[FloatArray]) -> list[Flight]:
-        todo = [z for z in zs if z.tobytes() not in self._cache]
+    def crosses(self, z: FloatArray) -> bool:
+        """Whether the kinematics of ``z`` make the plates cross (module docstring)."""
+        if not self.avoid_crossing:
+            return False
+        _, p = self.point(z)
+        key = p.tobytes()
+        if key not in self._crossing:
+            self._crossing[key] = bool(self.pmap.crossings(p))
+            if self._crossing[key]:
+                self.counter["rejected"] = self.counter.get("rejected", 0) + 1
+        return self._crossing[key]
+
+    def _flights(self, zs: Sequence[FloatArray]) -> list[Flight | None]:
+        """The flights of ``zs`` (None where the kinematics cross: not flown)."""
+        todo = [z for z in zs if z.tobytes() not in self._cache and not self.crosses(z)]
         if todo:
             flown = self.pool.fly_many(self.pmap, [self.point(z) for z in todo])
             self.counter["flights"] += len(todo)
+            self.counter["cpu_s"] = self.counter.get("cpu_s", 0.0) + sum(
+                getattr(f, "cpu_s", 0.0) for f in flown)
             for z, f in zip(todo, flown, strict=True):
                 if f.diverged:
                     raise ConfigError(f"trim: a flight left the case's limits within one period "
                                       f"({f.diverged}); start nearer an orbit or widen "
                                       "free_flight.max_attitude_deg / max_displacement_m")
                 self._cache[z.tobytes()] = f
-        return [self._cache[z.tobytes()] for z in zs]
+        return [self._cache.get(z.tobytes()) for z in zs]
 
-    def residual_of(self, z: FloatArray, flight: Flight) -> FloatArray:
+    def residual_of(self, z: FloatArray, flight: Flight | None) -> FloatArray:
+        if flight is None:  # crossing kinematics
+            return np.full(len(self.scales), CROSSING_PENALTY)
         x, _ = self.point(z)
         return (flight.state - x) / self.scales
 
@@ -203,19 +273,36 @@ class _Problem:
     def evaluate(self, z: FloatArray) -> tuple[FloatArray, float]:
         f = self._flights([z])[0]
         r = self.residual_of(z, f)
-        if self.best is None or np.max(np.abs(r)) < self.best[0]:
-            self.best = (float(np.max(np.abs(r))), z.copy())
+        if f is None:
+            return r, 0.0
+        worst = float(max(np.max(np.abs(r)), *self.clearance_residual(z), 0.0))
+        if self.best is None or worst < self.best[0]:
+            self.best = (worst, z.copy())
         return r, f.energy_loss
 
     def jacobian(self, z: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float]:
-        """Residual, energy and their forward-difference Jacobians at ``z`` (one batch)."""
-        cols = [z + self.h * e for e in np.eye(self.n)]
+        """Residual, energy and their forward-difference Jacobians at ``z`` (one batch).
+
+        A column whose step would make the plates cross is taken backwards."""
+        if self.crosses(z):
+            raise ConfigError("trim: the start kinematics make the wings cross ("
+                              + "; ".join(self.pmap.crossings(self.point(z)[1]))
+                              + "); start from kinematics that do not")
+        steps = []
+        for e in np.eye(self.n):
+            h = self.h if not self.crosses(z + self.h * e) else -self.h
+            steps.append(h)
+        cols = [z + h * e for h, e in zip(steps, np.eye(self.n), strict=True)]
         flights = self._flights([z, *cols])
         r0 = self.residual_of(z, flights[0])
         e0 = flights[0].energy_loss
-        jr = np.column_stack([(self.residual_of(c, f) - r0) / self.h
-                              for c, f in zip(cols, flights[1:], strict=True)])
-        je = np.array([(f.energy_loss - e0) / self.h for f in flights[1:]])
+        if any(f is None for f in flights):
+            raise ConfigError("trim: the kinematics cross on both sides of a "
+                              "finite-difference step; use a smaller step")
+        jr = np.column_stack([(self.residual_of(c, f) - r0) / h
+                              for c, f, h in zip(cols, flights[1:], steps, strict=True)])
+        je = np.array([(f.energy_loss - e0) / h for f, h in zip(flights[1:], steps,
+                                                                 strict=True)])
         return r0, jr, je, e0
 
     def report(self, r: FloatArray, e: float) -> None:
@@ -244,6 +331,9 @@ class _Problem:
 
         def fun(z: FloatArray) -> FloatArray:
             r, _ = self.evaluate(z)
+            c = self.clearance_residual(z)
+            if self.crosses(z):  # rejected by the solver; no secant update from it
+                return np.concatenate([self.weights * r, c + CROSSING_PENALTY * (c.size > 0)])
             J = memory["J"]
             if J is not None and memory["z"] is not None:
                 dz, dr = z - memory["z"], r - memory["r"]
@@ -251,7 +341,21 @@ class _Problem:
                 if nz > 0:
                     memory["J"] = J + np.outer(dr - J @ dz, dz) / nz
             memory["z"], memory["r"] = z.copy(), r.copy()
-            return self.weights * r
+            return np.concatenate([self.weights * r, c])
+
+        def clearance_row(z: FloatArray) -> FloatArray:
+            c0 = self.clearance_residual(z)
+            if c0.size == 0:
+                return np.empty((0, self.n))
+            row = np.zeros((1, self.n))
+            k = len(self.free)
+            for j in range(k, self.n):  # the states do not move the wings
+                e = np.zeros(self.n)
+                e[j] = self.h
+                if self.crosses(z + e):
+                    e = -e
+                row[0, j] = (self.clearance_residual(z + e)[0] - c0[0]) / e[j]
+            return row
 
         def jac(z: FloatArray) -> FloatArray:
             if memory["J"] is None or memory["since"] + 1 >= self.refresh:
@@ -263,16 +367,18 @@ class _Problem:
                 memory["since"] += 1
             memory["z"], memory["r"] = z.copy(), r.copy()
             self.report(r, e)
-            if np.max(np.abs(r)) <= self.tol:
+            c = self.clearance_residual(z)
+            if np.max(np.abs(r)) <= self.tol and np.all(c <= self.tol):
                 raise _Converged
             if self.counter["iterations"] >= self.counter["max_iterations"]:
                 raise _Converged
-            return self.weights[:, None] * jr
+            return np.vstack([self.weights[:, None] * jr, clearance_row(z)])
 
         self.counter["max_iterations"] = self.counter["iterations"] + max_iterations
         try:
-            r0 = fun(z0)
-            if np.max(np.abs(r0 / self.weights)) <= self.tol:
+            r0 = fun(z0)[: len(self.weights)]
+            if np.max(np.abs(r0 / self.weights)) <= self.tol and np.all(
+                    self.clearance_residual(z0) <= self.tol):
                 self.report(r0 / self.weights, self.evaluate(z0)[1])
                 return z0
             least_squares(fun, z0, jac=jac, bounds=(lb, ub), method="trf", x_scale=1.0,
@@ -444,6 +550,7 @@ def solve_orbit(
     wake_updates: int = 0,
     jacobian_refresh: int = 1,
     parameter_bound: float = PARAMETER_BOUND,
+    avoid_crossing: bool = True,
     pool: FlightPool | None = None,
     progress: Progress | None = None,
 ) -> TrimResult:
@@ -475,6 +582,9 @@ def solve_orbit(
         expensive maps: one flight per iteration instead of ``n + 1``.
     parameter_bound
         Largest change [rad] of each parameter from its start value.
+    avoid_crossing
+        Reject points whose kinematics make the plates cross (module docstring, "Crossing
+        wings"; needs ``pmap.crossings``).
     pool
         Flies the Jacobian columns (default: serial).
     progress
@@ -495,7 +605,7 @@ def solve_orbit(
         raise ConfigError(f"energy_weight = {energy_weight!r}: must be a finite number >= 0")
     own_pool = pool is None
     pool = FlightPool(workers=1) if pool is None else pool
-    counter = {"iterations": 0, "flights": 0}
+    counter = {"iterations": 0, "flights": 0, "rejected": 0}
     history: list[dict[str, Any]] = []
     x = np.array(pmap.x0 if x_start is None else x_start, dtype=float)
     p = np.array(pmap.p0 if p_start is None else p_start, dtype=float)
@@ -503,7 +613,8 @@ def solve_orbit(
         for stage in range(wake_updates + 1):
             name = "periodic" if stage == 0 else f"wake update {stage}"
             prob = _Problem(pmap, pool, x, p, w, energy_weight, fd_step, tolerance, progress,
-                            name, counter, history, jacobian_refresh, parameter_bound)
+                            name, counter, history, jacobian_refresh, parameter_bound,
+                            avoid_crossing)
             z = prob.solve_periodic(max_iterations)
             if energy_weight > 0 and stage == wake_updates and prob.n > m:
                 prob.stage = "cost J"
@@ -521,7 +632,9 @@ def solve_orbit(
     return TrimResult(pmap=pmap, x0=x, p0=p, residual=r, energy_loss=float(e),
                       cost_J=prob.cost(r, e), iterations=counter["iterations"],
                       flights=counter["flights"], wall_s=_time.perf_counter() - start,
-                      history=history, converged=bool(np.max(np.abs(r)) <= tolerance))
+                      history=history, converged=bool(np.max(np.abs(r)) <= tolerance),
+                      rejected=counter["rejected"],
+                      flights_cpu_s=float(counter.get("cpu_s", 0.0)))
 
 
 __all__ = ["DEFAULT_PARAMETERS", "TrimResult", "default_wake_updates", "find_periodic_orbit",

@@ -15,6 +15,9 @@ beside it (``PATH`` with ``.npz``, ``.json``): how the shipped ``cases/*_periodi
 regenerated. One progress line per solver iteration on stderr (residual norm in the
 periodicity tolerances, cost J, energy loss). The Jacobian's flights run in ``--workers``
 local processes (default: the machine's cores) or on the Dask scheduler ``--scheduler``.
+``--start-from TRIM.json`` starts the search from the initial body state of another orbit's
+trim record (e.g. the lumped-vortex orbit as the start of the free-wake one; the case file, e.g.
+that orbit's ``trimmed.toml`` with the wake changed, gives the kinematics and the lead-in).
 ``--steps-per-flap N`` trims at another time step; a trimmed quasi-steady case is re-sampled
 there (its saved body state is the start: :func:`papilio.analysis.trim.resampled`). Exit code 0
 when the orbit is periodic within ``--tolerance``, 1 when the search ended
@@ -29,6 +32,7 @@ import shutil
 import sys
 import time as _time
 from pathlib import Path
+from typing import Any
 
 from papilio.commands.options import add_dask_options, add_subcommand
 from papilio.errors import ConfigError
@@ -65,6 +69,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--steps-per-flap", type=int, default=None,
                    help="trim at this time step (a trimmed quasi-steady case is re-sampled: "
                         "its saved body state is the start)")
+    p.add_argument("--start-from", default=None,
+                   help="trim record (trim.json) whose initial body state starts the search "
+                        "(e.g. another wake model's orbit); the case gives the kinematics")
     p.add_argument("--case-out", default=None,
                    help="also write the trimmed case here (its state beside it, .npz)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
@@ -127,8 +134,12 @@ def main(args: argparse.Namespace) -> int:
         from papilio.analysis.trim import resampled
 
         case, base = resampled(case, args.steps_per_flap)
+    x_start = None
+    if args.start_from is not None:
+        x_start = _start_state(args.start_from, case)
     with FlightPool(workers=args.workers, scheduler=args.scheduler) as pool:
-        result = find_periodic_orbit(case, names, base=base, tolerance=args.tolerance,
+        result = find_periodic_orbit(case, names, base=base, x_start=x_start,
+                                     tolerance=args.tolerance,
                                      max_iterations=args.max_iterations,
                                      wake_updates=args.wake_updates,
                                      jacobian_refresh=args.jacobian_refresh,
@@ -173,3 +184,20 @@ def main(args: argparse.Namespace) -> int:
               f"{rec['iterations']} iterations (best point written to {out})", file=sys.stderr)
         return 1
     return 0
+
+
+def _start_state(path: str, case: Any) -> list[float]:
+    """The initial body state of the trim record ``path``, in the case's state order."""
+    from papilio.analysis.periodic import state_names_for
+
+    try:
+        initial = json.loads(Path(path).read_text())["initial_state"]
+        names = state_names_for(case)
+        missing = [n for n in names if n not in initial]
+        values = [float(initial[n]) for n in names if n in initial]
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise ConfigError(f"--start-from = {path!r}: not a trim record with an "
+                          f"'initial_state' ({err})") from None
+    if missing:
+        raise ConfigError(f"--start-from = {path!r}: initial_state lacks {missing}")
+    return values
