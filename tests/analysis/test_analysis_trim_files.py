@@ -76,6 +76,29 @@ def test_trim_cli_bad_input_leaves_nothing(case_file: Path, tmp_path: Path, caps
     assert "beta.C7" in capsys.readouterr().err
     code = main(["trim", str(case_file), "--out", str(out), "--workers", "0"])
     assert code == 2 and not out.exists()
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"initial_state": {"theta_t": 0.1}}')
+    code = main(["trim", str(case_file), "--out", str(out), "--start-from", str(bad)])
+    assert code == 2 and not out.exists()
+    assert "--start-from" in capsys.readouterr().err
+
+
+def test_trim_starts_from_another_orbits_record(case_file: Path, tmp_path: Path) -> None:
+    """``--start-from``: the search's start is the record's body state (y_t a gauge)."""
+    case = load_case(case_file)
+    res = find_periodic_orbit(case, ("beta.C0",), max_iterations=1)
+    start = dict(zip(res.pmap.state_names, map(float, res.x0 + 0.01 * res.pmap.scales),
+                     strict=True))
+    rec = tmp_path / "start.json"
+    rec.write_text(json.dumps({"initial_state": start}))
+    out = tmp_path / "from"
+    main(["trim", str(case_file), "--out", str(out), "--start-from", str(rec),
+          "--parameters", "beta.C0", "--max-iterations", "1", "--workers", "1", "--quiet"])
+    hist = json.loads((out / "trim.json").read_text())
+    again = find_periodic_orbit(case, ("beta.C0",), x_start=list(start.values()),
+                                max_iterations=1)
+    assert hist["initial_state"] == dict(zip(res.pmap.state_names, map(float, again.x0),
+                                             strict=True))
 
 
 def test_stability_cli_keys_and_files(case_file: Path, tmp_path: Path, capsys) -> None:
