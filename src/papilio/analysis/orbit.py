@@ -225,8 +225,8 @@ def write_trimmed_case(case: Case, path: Path, state_file: str, source: str | os
     The source case file's tables are kept (comments are not); ``[animal.kinematics]``
     becomes the full trimmed kinematics (radians), ``free_flight.initial_state`` the state
     file (relative to the written case), ``time.steps_per_flap`` the trimmed case's,
-    ``[perturbation]`` is dropped (the orbit is unperturbed; add one to study a flight from
-    it).
+    ``aerodynamics.wake`` the trimmed case's (a lattice), ``[perturbation]`` is dropped
+    (the orbit is unperturbed; add one to study a flight from it).
 
     Parameters
     ----------
@@ -261,6 +261,8 @@ def write_trimmed_case(case: Case, path: Path, state_file: str, source: str | os
     ff["initial_state"] = state_file
     # the saved state's time step (papilio trim --steps-per-flap may differ from the source's)
     data.setdefault("time", {})["steps_per_flap"] = int(case.time.steps_per_flap)
+    if case.aerodynamics.model == "vlm":  # papilio trim --wake may have changed it
+        data.setdefault("aerodynamics", {})["wake"] = case.aerodynamics.wake
     data.pop("perturbation", None)
     comments = "".join(f"# {line}\n" for line in header.splitlines())
     atomic_write_text(path, comments + tomli_w.dumps(data))

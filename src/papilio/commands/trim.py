@@ -15,9 +15,12 @@ beside it (``PATH`` with ``.npz``, ``.json``): how the shipped ``cases/*_periodi
 regenerated. One progress line per solver iteration on stderr (residual norm in the
 periodicity tolerances, cost J, energy loss). The Jacobian's flights run in ``--workers``
 local processes (default: the machine's cores) or on the Dask scheduler ``--scheduler``.
+``--wake MODEL`` flies the case with another lattice wake model (its saved start state, made
+with the old wake, is dropped: the search starts after the case's prescribed lead-in);
 ``--start-from TRIM.json`` starts the search from the initial body state of another orbit's
-trim record (e.g. the lumped-vortex orbit as the start of the free-wake one; the case file, e.g.
-that orbit's ``trimmed.toml`` with the wake changed, gives the kinematics and the lead-in).
+trim record. Together: the free-wake orbit searched from the lumped-vortex one,
+``papilio trim cases/yokoyama2013_periodic_no_wake.toml --wake free --start-from
+cases/yokoyama2013_periodic_no_wake.json ...``.
 ``--steps-per-flap N`` trims at another time step; a trimmed quasi-steady case is re-sampled
 there (its saved body state is the start: :func:`papilio.analysis.trim.resampled`). Exit code 0
 when the orbit is periodic within ``--tolerance``, 1 when the search ended
@@ -69,6 +72,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--steps-per-flap", type=int, default=None,
                    help="trim at this time step (a trimmed quasi-steady case is re-sampled: "
                         "its saved body state is the start)")
+    p.add_argument("--wake", default=None,
+                   help="fly the case with this vortex-lattice wake model instead (none, rigid, "
+                        "free); a saved start state is dropped: the lead-in is flown again")
     p.add_argument("--start-from", default=None,
                    help="trim record (trim.json) whose initial body state starts the search "
                         "(e.g. another wake model's orbit); the case gives the kinematics")
@@ -130,6 +136,8 @@ def main(args: argparse.Namespace) -> int:
                   file=sys.stderr, flush=True)
 
     base = None
+    if args.wake is not None:
+        case = _with_wake(case, args.wake)
     if args.steps_per_flap is not None:
         from papilio.analysis.trim import resampled
 
@@ -201,3 +209,21 @@ def _start_state(path: str, case: Any) -> list[float]:
     if missing:
         raise ConfigError(f"--start-from = {path!r}: initial_state lacks {missing}")
     return values
+
+
+def _with_wake(case: Any, wake: str) -> Any:
+    """``case`` with ``aerodynamics.wake = wake`` and without a saved start state."""
+    from dataclasses import replace
+
+    from papilio.simulate.aero_setup import WAKE_MODELS
+
+    if wake not in WAKE_MODELS:
+        raise ConfigError(f"--wake = {wake!r}: choose from {list(WAKE_MODELS)}")
+    if case.aerodynamics.model != "vlm":
+        raise ConfigError(f"--wake: aerodynamics.model = {case.aerodynamics.model!r} has no "
+                          "lattice wake")
+    if case.free_flight.prescribed_flaps < 1:
+        raise ConfigError("--wake: free_flight.prescribed_flaps = 0; the new wake needs a "
+                          "prescribed lead-in (>= 1 flap)")
+    return replace(case, aerodynamics=replace(case.aerodynamics, wake=wake),
+                   free_flight=replace(case.free_flight, initial_state=None))
