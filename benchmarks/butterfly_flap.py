@@ -16,6 +16,7 @@ Usage::
 prints one line per mesh::
 
     papilio panels=<bound panels, both wings> s_per_flap=<seconds of the last flap>
+        cpu_s_per_flap=<CPU seconds of the last flap, all threads>
 
 ``--profile FILE`` writes a cProfile of the timed runs (read it with ``python -m pstats``);
 ``--tree`` overrides the case's ``aerodynamics.wake_solver`` (default ``auto``);
@@ -41,8 +42,9 @@ CASE = Path(__file__).resolve().parent.parent / "cases" / "yokoyama2013_prescrib
 
 def flap_times(n_chord: int, n_span: int, flaps: int, wake_solver: str | None = None,
                precision: str = "double", symmetry: str | None = None
-               ) -> tuple[int, list[float]]:
-    """Run the case on an n_chord x n_span mesh per wing; (bound panels, seconds per flap)."""
+               ) -> tuple[int, list[float], list[float]]:
+    """Run the case on an n_chord x n_span mesh per wing; (bound panels, wall seconds per
+    flap, CPU seconds per flap)."""
     case = load_case(CASE).with_flaps(flaps)
     aero = replace(case.aerodynamics, n_chord=n_chord, n_span=n_span)
     if wake_solver is not None:
@@ -53,12 +55,16 @@ def flap_times(n_chord: int, n_span: int, flaps: int, wake_solver: str | None = 
     sim = Simulation(case)
     sim.aero.wake_precision = precision  # read every step
     marks = [time.perf_counter()]
+    cpu = [time.process_time()]
 
     def tick(flap: int, total: int, t: float) -> None:
         marks.append(time.perf_counter())
+        cpu.append(time.process_time())
 
     sim.run(progress=tick)
-    return 2 * n_chord * n_span, [b - a for a, b in zip(marks[:-1], marks[1:], strict=True)]
+    return (2 * n_chord * n_span,
+            [b - a for a, b in zip(marks[:-1], marks[1:], strict=True)],
+            [b - a for a, b in zip(cpu[:-1], cpu[1:], strict=True)])
 
 
 def main() -> None:
@@ -82,11 +88,12 @@ def main() -> None:
         nc, ns = (int(x) for x in mesh.lower().split("x"))
         if profiler is not None:
             profiler.enable()
-        panels, times = flap_times(nc, ns, args.flaps, args.tree, args.precision,
-                                   args.symmetry)
+        panels, times, cpu = flap_times(nc, ns, args.flaps, args.tree, args.precision,
+                                        args.symmetry)
         if profiler is not None:
             profiler.disable()
-        print(f"papilio panels={panels} s_per_flap={times[-1]:.3f}", flush=True)
+        print(f"papilio panels={panels} s_per_flap={times[-1]:.3f} cpu_s_per_flap={cpu[-1]:.3f}",
+              flush=True)
     if profiler is not None:
         profiler.dump_stats(args.profile)
 

@@ -19,6 +19,8 @@
 #   PTERA_WAKE           the peer's wake, free (default) or prescribed
 #   PAPILIO_WAKE         papilio's wake, free (default) or rigid
 #   PAPILIO_PRECISION    papilio's wake-convection arithmetic, double (default) or mixed
+#   PAPILIO_SYMMETRY     none (default: both halves computed, as PteraSoftware does) or mirror
+#                        (papilio computes the right half and reflects it)
 #   PTERA_HISTORY        if set, the peer also writes t, CL, CDi of every step to this file
 # The peer's venv:
 #   python3 -m venv /work/ptera-venv && /work/ptera-venv/bin/pip install pterasoftware==5.1.0
@@ -35,6 +37,7 @@ ptera_threads="${PTERA_NUMBA_THREADS:-3}"
 ptera_wake="${PTERA_WAKE:-free}"
 papilio_wake="${PAPILIO_WAKE:-free}"
 papilio_precision="${PAPILIO_PRECISION:-double}"
+papilio_symmetry="${PAPILIO_SYMMETRY:-none}"
 ptera_extra=()
 if [[ -n "${PTERA_HISTORY:-}" ]]; then
     ptera_extra=(--history "$PTERA_HISTORY")
@@ -58,7 +61,7 @@ echo "# NC=$nc NS=$ns STEPS=$steps; peer NUMBA_NUM_THREADS=$ptera_threads," \
     "wakes papilio=$papilio_wake peer=$ptera_wake" >&2
 
 ours="$("$papilio_python" "$here/flapping_wing.py" "$nc" "$ns" "$steps" --wake "$papilio_wake" \
-    --precision "$papilio_precision" | tail -n 1)"
+    --precision "$papilio_precision" --symmetry "$papilio_symmetry" | tail -n 1)"
 echo "$ours"
 peer="$(NUMBA_NUM_THREADS="$ptera_threads" "$ptera_python" "$here/pterasoftware_flapping_wing.py" \
     "$nc" "$ns" "$steps" --wake "$ptera_wake" "${ptera_extra[@]}" | tail -n 1)"

@@ -11,14 +11,18 @@ plane, drag along it; means are over the last flap (last 50 steps).
 Usage::
 
     python benchmarks/flapping_wing.py NC NS STEPS [--wake free|rigid] [--precision double|mixed]
+                                       [--symmetry none|mirror]
 
 prints one line::
 
-    papilio panels=<NC*NS> steps=<STEPS> wall_s=<s> CL_mean=<...> CDi_mean=<...>
+    papilio panels=<NC*NS> steps=<STEPS> wall_s=<s> CL_mean=<...> CDi_mean=<...> cpu_s=<s>
 
 ``wall_s`` is the solver's wall time with the JIT already compiled (a short warm-up run
 precedes the timed one). ``--precision mixed`` convects the free wake with the float32 kernel
-(``VortexLatticeModel(wake_precision="mixed")``; default ``double``).
+(``VortexLatticeModel(wake_precision="mixed")``; default ``double``). ``--symmetry mirror``
+computes the right half and reflects it for the left (``VortexLatticeModel(mirror=...)``,
+:mod:`papilio.aero.vlm.mirror`; the case is mirror-symmetric); the default ``none`` computes
+both halves, as PteraSoftware does.
 """
 
 from __future__ import annotations
@@ -43,7 +47,8 @@ DT_S = 0.08
 STEPS_PER_FLAP = 50
 
 
-def build_model(n_chord: int, n_span: int, wake: str) -> VortexLatticeModel:
+def build_model(n_chord: int, n_span: int, wake: str, symmetry: str = "none"
+                ) -> VortexLatticeModel:
     """The two half-wings (right: y from 0 to 2 m; left: its mirror) and the solver."""
     if n_span % 2:
         raise SystemExit(f"NS = {n_span}: must be even (two halves)")
@@ -52,7 +57,10 @@ def build_model(n_chord: int, n_span: int, wake: str) -> VortexLatticeModel:
     )
     left = LiftingSurface(mirror_nodes(right.nodes), name="left")
     freestream = SPEED_M_S * np.array([np.cos(ALPHA_RAD), 0.0, np.sin(ALPHA_RAD)])
-    return VortexLatticeModel([right, left], density=DENSITY, freestream=freestream, wake=wake)
+    # the left half (surface 1) is the right's reflection across y = 0
+    options = {"mirror": [(1, 0)], "mirror_axis": 1} if symmetry == "mirror" else {}
+    return VortexLatticeModel([right, left], density=DENSITY, freestream=freestream, wake=wake,
+                              **options)
 
 
 def kinematics(t: float) -> list[SurfaceKinematics]:
@@ -67,10 +75,11 @@ def kinematics(t: float) -> list[SurfaceKinematics]:
     ]
 
 
-def run(n_chord: int, n_span: int, steps: int, wake: str, precision: str = "double"
-        ) -> tuple[float, float, float]:
-    """Run the case; returns (wall seconds, CL mean, CDi mean) over the last flap."""
-    model = build_model(n_chord, n_span, wake)
+def run(n_chord: int, n_span: int, steps: int, wake: str, precision: str = "double",
+        symmetry: str = "none") -> tuple[float, float, float, float]:
+    """Run the case; returns (wall seconds, CPU seconds, CL mean, CDi mean over the last
+    flap)."""
+    model = build_model(n_chord, n_span, wake, symmetry)
     model.wake_precision = precision  # read every step
     q_s = 0.5 * DENSITY * SPEED_M_S**2 * (2.0 * HALF_SPAN_M * CHORD_M)
     lift_dir = np.array([-np.sin(ALPHA_RAD), 0.0, np.cos(ALPHA_RAD)])
@@ -78,6 +87,7 @@ def run(n_chord: int, n_span: int, steps: int, wake: str, precision: str = "doub
     cl = np.empty(steps)
     cd = np.empty(steps)
     start = time.perf_counter()
+    start_cpu = time.process_time()
     model.start(0.0, kinematics(0.0))
     for n in range(1, steps + 1):
         loads = model.step(n * DT_S, kinematics(n * DT_S))
@@ -85,8 +95,9 @@ def run(n_chord: int, n_span: int, steps: int, wake: str, precision: str = "doub
         cl[n - 1] = force @ lift_dir / q_s
         cd[n - 1] = force @ drag_dir / q_s
     wall = time.perf_counter() - start
+    cpu = time.process_time() - start_cpu
     last = slice(max(0, steps - STEPS_PER_FLAP), steps)
-    return wall, float(cl[last].mean()), float(cd[last].mean())
+    return wall, cpu, float(cl[last].mean()), float(cd[last].mean())
 
 
 def main() -> None:
@@ -97,12 +108,16 @@ def main() -> None:
     parser.add_argument("--wake", choices=("free", "rigid"), default="free")
     parser.add_argument("--precision", choices=("double", "mixed"), default="double",
                         help="arithmetic of the wake-convection kernel (default double)")
+    parser.add_argument("--symmetry", choices=("none", "mirror"), default="none",
+                        help="mirror: compute the right half only (default none: both)")
     args = parser.parse_args()
-    run(2, 4, 3, args.wake, args.precision)  # compile (or load) the kernels before timing
-    wall, cl, cd = run(args.nc, args.ns, args.steps, args.wake, args.precision)
+    # compile (or load) the kernels before timing
+    run(2, 4, 3, args.wake, args.precision, args.symmetry)
+    wall, cpu, cl, cd = run(args.nc, args.ns, args.steps, args.wake, args.precision,
+                            args.symmetry)
     print(
         f"papilio panels={args.nc * args.ns} steps={args.steps} wall_s={wall:.3f} "
-        f"CL_mean={cl:.5f} CDi_mean={cd:.5f}"
+        f"CL_mean={cl:.5f} CDi_mean={cd:.5f} cpu_s={cpu:.3f}"
     )
 
 

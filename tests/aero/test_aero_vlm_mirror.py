@@ -157,3 +157,17 @@ def test_free_stream_across_the_plane_is_refused() -> None:
                            mirror_axis=AXIS_Y)
     with pytest.raises(ConfigError, match="exactly once"):
         VortexLatticeModel(_pair(False), mirror=[(1, 1)], mirror_axis=AXIS_Y)
+
+
+def test_mirror_with_the_tree_code_stays_within_its_accuracy() -> None:
+    """wake_solver = "tree": the tree holds the source wake only and is evaluated at the
+    source targets and their reflections; the loads stay within the tree's 0.1% of direct
+    (issue 14's bound; measured 3.5e-5)."""
+    pose = _pose(False)
+    direct = _run(_model(False, False, wake_solver="direct"), pose, 40)
+    tree_model = _model(False, True, wake_solver="tree")
+    tree = _run(tree_model, pose, 40)
+    assert tree_model._tree is not None and tree_model.mirror is not None
+    f_direct = np.array([[ld.force for ld in step] for step in direct])
+    f_tree = np.array([[ld.force for ld in step] for step in tree])
+    assert _rel(f_tree, f_direct) < 1e-3
