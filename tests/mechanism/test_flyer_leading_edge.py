@@ -12,8 +12,8 @@ quasi-steady model (CL normal to the wing, one element per wing) 0.086 N.
 
 This test runs a coarser lattice (12 x 3 panels, 60 steps, 2 cycles: 4-6 s per model on a
 loaded 2-core machine), on which `attached` gives 0.071 / 0.146 N (0.24 / 0.77 of the CFD
-numbers); on the case mesh a 4th cycle moves them to 0.099 / 0.127 N (0.34 / 0.67: the wake is
-still building up). The bands hold all three with the spread between them again on each side:
+numbers); on the case mesh the loads alternate from period 4 on (lift 0.080 / 0.100 / 0.081 /
+0.099 N in periods 4-7, mean 0.090 / thrust 0.134 N: 0.31 / 0.71; docs/aerodynamics.md). The bands hold all three with the spread between them again on each side:
 lift 0.15-0.45 and thrust 0.55-1.0 of the CFD numbers. They fail if the default's lift changes
 sign or reaches the paper's, or its thrust leaves the paper's order.
 """
@@ -77,6 +77,19 @@ def test_the_flyer_wake_age_reaches_the_panel_method() -> None:
         config_from_dict({"aero": {"model": "vlm", "max_wake_age_periods": 0.0}})
     with pytest.raises(ConfigError, match="aero.max_wake_age_periods = 2.0.*quasi_steady"):
         config_from_dict({"aero": {"max_wake_age_periods": 2.0}})
+
+
+def test_the_flyer_averages_its_last_periods() -> None:
+    """run.averaged_cycles: the means are over the last N periods (the samples kept start N
+    periods before the end, endpoint excluded); more than run.cycles is refused naming both."""
+    cfg = config_from_dict({"run": {"cycles": 3, "averaged_cycles": 2, "steps_per_cycle": 40}})
+    res = simulate_flyer(cfg)
+    period = 1.0 / cfg.mechanism.crank_hz
+    assert len(res.time) == 80
+    assert res.time[0] == pytest.approx(period, rel=1e-12)
+    assert res.mean_lift == pytest.approx(float(res.lift.mean()), rel=1e-12)
+    with pytest.raises(ConfigError, match=r"run.averaged_cycles = 4: at most run.cycles \(3\)"):
+        config_from_dict({"run": {"cycles": 3, "averaged_cycles": 4}})
 
 
 @pytest.mark.slow

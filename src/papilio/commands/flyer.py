@@ -93,6 +93,7 @@ _OVERRIDES: tuple[tuple[str, str, str], ...] = (
     ("elements", "aero", "elements"),
     ("heave", "flight", "heave_amplitude_m"),
     ("cycles", "run", "cycles"),
+    ("averaged_cycles", "run", "averaged_cycles"),
     ("steps_per_cycle", "run", "steps_per_cycle"),
 )
 
@@ -105,6 +106,7 @@ MAX_CYCLES, MAX_STEPS_PER_CYCLE, MAX_HEAVE_M = 10_000, 100_000, 1.0
 def _check_options(args: argparse.Namespace) -> None:
     """One-line refusals of absurd command-line values, before anything is computed."""
     for flag, value, high in (("--cycles", args.cycles, MAX_CYCLES),
+                              ("--averaged-cycles", args.averaged_cycles, MAX_CYCLES),
                               ("--steps-per-cycle", args.steps_per_cycle, MAX_STEPS_PER_CYCLE)):
         if value is not None and not 1 <= value <= high:
             raise ConfigError(f"{flag} = {value}: must be an integer from 1 to {high}")
@@ -224,8 +226,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="vertical displacement amplitude h [m] of |h sin(pi t / T)|"
                         " (Li et al. 2025: 0.1; overrides flight.heave_amplitude_m)")
     p.add_argument("--cycles", type=int, default=None,
-                   help="flapping periods simulated, the last averaged (overrides run.cycles;"
-                        " use 3 or more with the vlm)")
+                   help="flapping periods simulated (overrides run.cycles; with the vlm use"
+                        " 6 or more: the start-up takes about 3 periods)")
+    p.add_argument("--averaged-cycles", type=int, default=None,
+                   help="the last N periods give the means (overrides run.averaged_cycles;"
+                        " with the vlm use 2: its loads alternate between periods)")
     p.add_argument("--steps-per-cycle", type=int, default=None,
                    help="time steps per period (overrides run.steps_per_cycle)")
     p.add_argument("--sensitivity", action="store_true",

@@ -249,7 +249,7 @@ class AeroConfig:
 
 @dataclass(frozen=True)
 class RunConfig:
-    """Time stepping: steps per flapping period and periods simulated (the last is averaged).
+    """Time stepping: steps per flapping period, periods simulated, and periods averaged.
 
     Attributes
     ----------
@@ -257,10 +257,18 @@ class RunConfig:
         Time steps per flapping period.
     cycles
         Periods simulated.
+    averaged_cycles
+        The last this many periods give the means (at most ``cycles``). With the panel method
+        the flyer's loads settle into a two-period pattern after the start-up: at 0.5 m/s and
+        6 Hz the wake moves 0.56 semi-spans per period and the wings meet it again every other
+        period (Li et al. 2025's case, 20 x 4 panels, 120 steps: mean lift 0.081 / 0.100 /
+        0.081 / 0.099 N in periods 4-7), so an even number (2) gives a mean that does not
+        depend on where the run stops.
     """
 
     steps_per_cycle: int = 120
     cycles: int = 1
+    averaged_cycles: int = 1
 
 
 @dataclass(frozen=True)
@@ -344,6 +352,7 @@ _CHECKS: dict[str, dict[str, tuple[Callable[..., Any], dict[str, Any]]]] = {
     "run": {
         "steps_per_cycle": (v.get_int, {"lower": 8}),
         "cycles": (v.get_int, {"lower": 1}),
+        "averaged_cycles": (v.get_int, {"lower": 1}),
     },
 }
 
@@ -393,6 +402,9 @@ def config_from_dict(data: Mapping[str, Any]) -> FlyerConfig:
             kwargs["lengths_mm"] = tuple(kwargs["lengths_mm"])
         parts[section] = cls(**kwargs)
     cfg = FlyerConfig(**parts)
+    if cfg.run.averaged_cycles > cfg.run.cycles:
+        raise ConfigError(f"run.averaged_cycles = {cfg.run.averaged_cycles}: at most run.cycles "
+                          f"({cfg.run.cycles})")
     try:
         CrankRocker.from_mm(cfg.mechanism.lengths_mm)
     except ConfigError as err:
@@ -899,8 +911,9 @@ class FlyerResult:
 def simulate_flyer(cfg: FlyerConfig | None = None) -> FlyerResult:
     """Run the prescribed flyer motion through the chosen aerodynamics model.
 
-    The first ``cycles - 1`` periods are a run-in (for the panel method's wake); the last
-    period's samples (``steps_per_cycle``, endpoint excluded) give the means.
+    The first ``cycles - averaged_cycles`` periods are a run-in (for the panel method's wake);
+    the last ``averaged_cycles`` periods' samples (``steps_per_cycle`` each, endpoint excluded)
+    give the means.
 
     Parameters
     ----------
@@ -932,8 +945,9 @@ def simulate_flyer(cfg: FlyerConfig | None = None) -> FlyerResult:
         cycle = min(loop.n_steps // n, cfg.run.cycles - 1) + 1
         raise DivergenceError(f"flyer ({cfg.aero.model}), cycle {cycle}: {err}",
                               time=err.time) from err
-    force = np.array([r.force for r in loop.records[n_total - n:n_total]])
-    time = np.array([r.t for r in loop.records[n_total - n:n_total]])
+    kept = slice(n_total - n * cfg.run.averaged_cycles, n_total)
+    force = np.array([r.force for r in loop.records[kept]])
+    time = np.array([r.t for r in loop.records[kept]])
     lift, thrust = force[:, 2], force[:, 0]
     return FlyerResult(
         time=time,
@@ -994,7 +1008,7 @@ def sensitivity_base(cfg: FlyerConfig | None = None) -> FlyerConfig:
     d = AeroConfig()
     aero = replace(given.aero, model="quasi_steady", leading_edge=d.leading_edge,
                    lesp_critical=d.lesp_critical)
-    return replace(given, aero=aero, run=replace(given.run, cycles=1)).validate()
+    return replace(given, aero=aero, run=replace(given.run, cycles=1, averaged_cycles=1)).validate()
 
 
 def sensitivity_grid(n_points: int = 9) -> dict[str, FloatArray]:

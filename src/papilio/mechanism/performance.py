@@ -113,7 +113,9 @@ class CycleMeans:
 
 
 def cycle_means(cfg: FlyerConfig) -> CycleMeans:
-    """Mean lift, thrust and aerodynamic power of the flyer over its last period.
+    """Mean lift, thrust and aerodynamic power of the flyer over its last periods.
+
+    The last ``run.averaged_cycles`` periods are averaged.
 
     Runs the same prescribed motion as :func:`papilio.mechanism.flyer.simulate_flyer` (its
     kinematics, wings and aerodynamics model), keeping the loads' moments for the power.
@@ -143,7 +145,7 @@ def cycle_means(cfg: FlyerConfig) -> CycleMeans:
         thrust[k], lift[k] = f[0], f[2]
         power[k] = -sum(float(ld.force @ s.velocity + ld.moment @ s.angular_velocity)
                         for ld, s in zip(loads, ks, strict=True))
-    sl = slice(total - n, total)
+    sl = slice(total - n * cfg.run.averaged_cycles, total)
     if not np.all(np.isfinite(power[sl])):
         raise ConfigError("flyer performance: non-finite aerodynamic power; check the case")
     return CycleMeans(float(np.mean(lift[sl])), float(np.mean(thrust[sl])),
