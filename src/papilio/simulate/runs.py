@@ -46,6 +46,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from papilio.aero.vlm.leading_edge_shedding import SHEET_CORE_CHORDS
 from papilio.air import STANDARD_GRAVITY_M_S2, core_growth_rate
 from papilio.dynamics import ButterflyModel, Partition
 from papilio.errors import ConfigError, DivergenceError
@@ -153,6 +154,11 @@ class Simulation:
                            # a wing sees the other wing's bound vorticity spread over the
                            # same boundary-layer thickness (the roots are a thorax apart)
                            "interaction_core_radius": core}
+                if a.leading_edge == "shedding":
+                    # the leading-edge sheets' cores: a fraction of the mean chord (why:
+                    # papilio.aero.vlm.leading_edge_shedding.SHEET_CORE_CHORDS)
+                    options["leading_edge_core_radius"] = SHEET_CORE_CHORDS * (
+                        b.wing_area / b.wing_tip_length)
                 symmetric = mirror_symmetric(case)
                 if symmetric:
                     # surfaces (wing_left, wing_right): the left the image of the right

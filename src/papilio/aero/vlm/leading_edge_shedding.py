@@ -101,6 +101,22 @@ BoolArray = NDArray[np.bool_]
 #: where the relative wind carried it: the trailing-edge wake's quarter-step rule (with 1, the
 #: prescribed butterfly's loads diverged within three flaps).
 SHEET_SHED_FRACTION = 0.25
+#: Smallest core radius of the sheets' free segments in the animal cases, in mean chords
+#: (``VortexLatticeModel(leading_edge_core_radius=...)``, set by
+#: :class:`papilio.simulate.runs.Simulation`; the solver's own default, for the classical
+#: plates, is the smallest mean panel chord). Why so thick: where the leading-edge
+#: suction parameter reverses at a butterfly's stroke reversal, the circulation that the
+#: downstroke left bound at the edge is released within a few steps, a vortex of the size of
+#: the wing's whole circulation a fraction of a millimetre from the edge. With the wake's cores
+#: (the smallest mean panel chord, 3.9 mm, 0.16 mean chords on 6 x 12 panels) the prescribed
+#: butterfly's lift jumped by 10-25 times its weight from step to step and the free flight's
+#: lead-in diverged; with twice that core the lift roughness was 1.2, with four times (0.63
+#: mean chords) 0.10 (docs/aerodynamics.md). On a plate started at 30 deg in a steady stream no
+#: stroke reverses and the thin default holds (its centre of pressure agrees with Rayleigh's);
+#: there 0.6 mean chords moves it to 0.31 c instead of 0.42 c. A chord-sized core is what a
+#: real leading-edge vortex is (it grows to the chord's size over a stroke); being a length of
+#: the wing, not of the mesh, it keeps the model the same on every mesh.
+SHEET_CORE_CHORDS = 0.6
 #: Solves per step after the first one (each may add shedding strips).
 MAX_FLAG_ITERATIONS = 5
 

@@ -338,6 +338,11 @@ class VortexLatticeModel(AerodynamicModel):
         Critical leading-edge suction parameter of ``leading_edge = "lesp"`` and
         ``"shedding"`` (``"shedding"`` computes every surface: a non-strict ``mirror`` is
         dropped, a strict one refused).
+    leading_edge_core_radius
+        ``"shedding"``: smallest core radius [m] of the leading-edge sheets' free segments;
+        default ``aged_wake_core_radius`` (the smallest mean panel chord). The butterfly cases
+        use :data:`~papilio.aero.vlm.leading_edge_shedding.SHEET_CORE_CHORDS` mean chords
+        (see there for why so thick).
     wake_precision
         Arithmetic of the velocities that convect a free wake's nodes (nine tenths of a
         flapping run's Biot-Savart work): ``"double"`` (default, float64) or ``"mixed"``
@@ -406,6 +411,7 @@ class VortexLatticeModel(AerodynamicModel):
         wake_tree_tolerance: float = DEFAULT_TOLERANCE,
         leading_edge: str = "attached",
         lesp_critical: float = DEFAULT_LESP_CRITICAL,
+        leading_edge_core_radius: float | None = None,
         wake_precision: str = "double",
         mirror: Sequence[tuple[int, int]] | None = None,
         mirror_axis: int = 2,
@@ -495,6 +501,13 @@ class VortexLatticeModel(AerodynamicModel):
         self.aged_wake_core_radius = (
             min(panel_chords) if aged_wake_core_radius is None else float(aged_wake_core_radius)
         )
+        self.leading_edge_core_radius = (
+            self.aged_wake_core_radius if leading_edge_core_radius is None
+            else float(leading_edge_core_radius)
+        )
+        if not self.leading_edge_core_radius >= 0:
+            raise ConfigError(
+                f"leading_edge_core_radius = {leading_edge_core_radius!r}: must be >= 0 m")
         if not self.aged_wake_core_radius >= 0:
             raise ConfigError(
                 f"aged_wake_core_radius = {aged_wake_core_radius!r}: must be >= 0 m"
@@ -1578,9 +1591,9 @@ class VortexLatticeModel(AerodynamicModel):
 
     def _sheet_row_cores(self, sheet: Wake) -> FloatArray:
         """Squared core radius [m^2] of a leading-edge sheet's node rows: the wake's, and at
-        least the aged wake core (the smallest mean panel chord) on every free row."""
+        least :attr:`leading_edge_core_radius` on every free row."""
         cores = self._wake_row_cores(sheet)
-        cores[1:] = np.maximum(cores[1:], self.aged_wake_core_radius**2)
+        cores[1:] = np.maximum(cores[1:], self.leading_edge_core_radius**2)
         return cores
 
     def _add_sheet_velocity(self, targets: FloatArray, s: int, row0_core_sq: float,
