@@ -12,6 +12,7 @@ packages, which are being imported already when it runs.
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import papilio
@@ -35,6 +36,7 @@ def _resolve(name: str, mods: dict[str, Path]) -> str | None:
     return name or None
 
 
+@functools.cache  # parsed once per run (the tests only read it)
 def import_graph() -> dict[str, set[str]]:
     """``module -> the papilio modules it imports`` (see the module docstring)."""
     mods = _modules()

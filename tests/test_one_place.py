@@ -3,6 +3,7 @@ variable-step BDF2 coefficients, panel centroids and the atomic write (issue 8, 
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 import tokenize
@@ -31,6 +32,7 @@ ONE_PLACE = [
 ]
 
 
+@functools.cache  # tokenized once per run, not once per pattern
 def _code_lines(path: Path) -> dict[int, str]:
     """Each line's code without strings, comments and spaces (docstrings may cite numbers)."""
     skip = {tokenize.STRING, tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE,

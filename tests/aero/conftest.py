@@ -9,6 +9,12 @@ tests/aero/test_aero_ibm*.py, 70 CPU-s without it, 54 CPU-s with a cold cache, 2
 The cache lives beside pytest's own (``.pytest_cache/``, ignored by git); a user's
 ``JAX_COMPILATION_CACHE_DIR`` wins. Set here, before any test imports JAX (JAX reads the
 variable when it is imported), without importing JAX for tests that do not use it.
+
+JAX writes only programs that took over a second to compile by default; most of these tests'
+programs compile in less, so each run compiled them again. With every program cached
+(``JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS=0``) the warm Navier-Stokes tests took 20.7
+CPU-s instead of 25.1. XLA runs one thread, as Numba does under ``make test`` (one pytest
+worker per core; more threads only contend): 18.1 CPU-s.
 """
 
 from __future__ import annotations
@@ -20,3 +26,6 @@ os.environ.setdefault(
     "JAX_COMPILATION_CACHE_DIR",
     str(Path(__file__).resolve().parents[2] / ".pytest_cache" / "jax-compilation"),
 )
+os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "0")
+os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false "
+                                   "intra_op_parallelism_threads=1")

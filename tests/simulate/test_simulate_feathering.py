@@ -41,7 +41,7 @@ def _case(**wings):
         "flow": {"speed_m_s": 0.0, "gravity_m_s2": 0.0},
         "thorax": {"trajectory": "fixed", "pitch_deg": 0.0},
         "aerodynamics": {"model": "none"},
-        "time": {"flaps": 12, "steps_per_flap": 200, "integrator": "rk4"},
+        "time": {"flaps": 6, "steps_per_flap": 200, "integrator": "rk4"},
         "wings": {"feathering": "passive", **wings},
     })
 
@@ -56,7 +56,9 @@ def test_passive_feathering_is_the_driven_oscillator() -> None:
     w = 2 * math.pi * F
     h = (k + 1j * c * w) / (k - inertia * w**2 + 1j * c * w)
     t = ds["time"].values
-    last = t >= t[-1] - 1.0 / F * (1 - 1e-9)  # the last period: transients are e^-30 gone
+    last = t >= t[-1] - 1.0 / F * (1 - 1e-9)  # the last period: transients are e^-24 gone
+    # (zeta w_n = 298 /s, 5 periods of 1/60 s; measured gain and phase errors 2.2e-8 and
+    # 4.4e-9 rad, the same with 12 flaps)
     th = generalized(ds, "q").values[last, 14]
     # fit th = m + a cos(w t) + b sin(w t) over the last period
     basis = np.column_stack([np.ones(last.sum()), np.cos(w * t[last]), np.sin(w * t[last])])

@@ -93,7 +93,7 @@ def test_two_worker_cluster_equals_serial(tmp_path: Path) -> None:
 def test_killed_sweep_resumes_without_recomputing(tmp_path: Path) -> None:
     """SIGKILL a serial CLI sweep after its first point; --resume keeps that point's files and
     computes only the others, giving the numbers of an uninterrupted sweep."""
-    path = _study(tmp_path / "s", flaps=8)
+    path = _study(tmp_path / "s", flaps=4)  # a point takes ~0.3 s: the kill lands in time
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
     proc = subprocess.Popen([sys.executable, "-m", "papilio.cli", "sweep", str(path), "--out",
