@@ -18,6 +18,7 @@ figures (:mod:`papilio.viz`) read the schema without importing the simulation.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -343,3 +344,33 @@ RUN_FOLDER: dict[str, tuple[str, str]] = {
     "vtk/flow_NNNNNN.vti, vtk/flow.pvd": (
         "navier_stokes, output.vtk_every_steps > 0", "the flow field on the grid"),
 }
+
+
+#: Files written before h5py was a dependency (netCDF3 via scipy) stored the global attribute
+#: ``mode`` under this name (scipy's writer keeps its own ``mode`` there); read back as ``mode``.
+_SCIPY_MODE_ATTR = "mode_"
+
+
+def open_results(path: str | os.PathLike[str]) -> Any:
+    """Open a ``results.nc`` into memory (either netCDF engine), schema attributes restored.
+
+    The one reader of results files (:func:`papilio.simulate.open_results`, the figures and
+    ``papilio plot``). The data are loaded and the file closed, so a later run may replace it.
+
+    Parameters
+    ----------
+    path
+        The file.
+
+    Returns
+    -------
+    xarray.Dataset
+        The loaded dataset (the file is closed).
+    """
+    import xarray as xr
+
+    with xr.open_dataset(path) as ds:
+        data = ds.load()
+    if _SCIPY_MODE_ATTR in data.attrs and "mode" not in data.attrs:
+        data.attrs["mode"] = data.attrs.pop(_SCIPY_MODE_ATTR)
+    return data

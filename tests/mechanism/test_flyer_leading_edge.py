@@ -13,8 +13,9 @@ quasi-steady model (CL normal to the wing, one element per wing) 0.086 N.
 This test runs a coarser lattice (12 x 3 panels, 60 steps, 2 cycles: 4-6 s per model on a
 loaded 2-core machine), on which `attached` gives 0.071 / 0.146 N (0.24 / 0.77 of the CFD
 numbers); on the case mesh the loads alternate from period 4 on (lift 0.080 / 0.100 / 0.081 /
-0.099 N in periods 4-7, mean 0.090 / thrust 0.134 N: 0.31 / 0.71; docs/aerodynamics.md). The bands hold all three with the spread between them again on each side:
-lift 0.15-0.45 and thrust 0.55-1.0 of the CFD numbers. They fail if the default's lift changes
+0.099 N in periods 4-7, mean 0.090 / thrust 0.134 N: 0.31 / 0.71; docs/aerodynamics.md).
+The bands hold all three with the spread between them again on each side: lift 0.15-0.45
+and thrust 0.55-1.0 of the CFD numbers. They fail if the default's lift changes
 sign or reaches the paper's, or its thrust leaves the paper's order.
 """
 

@@ -1,33 +1,11 @@
-"""Shared builders for the simulate tests: small loops on the Yokoyama et al. 2013 individual B."""
+"""Fixtures of the simulate tests (the builders: :mod:`simulate_helpers`)."""
 
 from __future__ import annotations
 
-import math
-import tomllib
-from pathlib import Path
-
-import numpy as np
 import pytest
 
-from papilio.dynamics import ButterflyModel, LongitudinalModel, Partition
-from papilio.io.case import case_from_mapping
 from papilio.kinematics import load_preset_kinematics
 from papilio.morphology import load_preset
-from papilio.outputs import generalized
-from papilio.simulate import (
-    AeroCoupling,
-    FullSystem,
-    LongitudinalSystem,
-    NullAerodynamics,
-    PrescribedMotion,
-    Simulation,
-    StepLoop,
-    ThoraxTrajectory,
-)
-from papilio.simulate.aero_setup import build_aerodynamics
-
-#: The shipped free flight of individual B (Yokoyama et al. 2013 Sec. IV).
-FREE_FLIGHT_CASE = Path(__file__).resolve().parents[2] / "cases" / "yokoyama2013_free_flight.toml"
 
 
 @pytest.fixture(scope="session")
@@ -38,55 +16,3 @@ def butterfly_b():
 @pytest.fixture(scope="session")
 def kinematics_b():
     return load_preset_kinematics("parantica_sita_b")
-
-
-def make_loop(butterfly, kinematics, *, free=(), aero="none", gravity=9.80665, steps=100,
-              integrator="ab2", longitudinal=False, u0=1.6, pitch=0.35, panels=(2, 4),
-              added_mass=None):
-    """A step loop on butterfly B with the given free coordinates and aerodynamics."""
-    model = ButterflyModel(butterfly.bodies, butterfly.joints, gravity=gravity)
-    system = LongitudinalSystem(LongitudinalModel(model)) if longitudinal else FullSystem(model)
-    if aero == "none":
-        aero_model = NullAerodynamics(2)
-    else:
-        aero_model = build_aerodynamics(butterfly, aero, 1.184, np.array([u0, 0.0, 0.0]),
-                                        n_chord=panels[0], n_span=panels[1], wake="rigid")
-    if added_mass == "lattice":  # the stabilization the runs use with the vortex lattice
-        from papilio.simulate.added_mass import LatticeAddedMass
-        from papilio.simulate.coupling import WING_BODIES
-
-        added_mass = LatticeAddedMass(system, aero_model, WING_BODIES)
-    motion = PrescribedMotion(kinematics, ThoraxTrajectory.fixed(pitch, 1 / kinematics.period))
-    loop = StepLoop(system, AeroCoupling(system, aero_model), motion,
-                    Partition.from_free(system.n, free), kinematics.period / steps,
-                    integrator=integrator, added_mass=added_mass)
-    return loop
-
-
-def first_free_flap(**overrides: object) -> dict[str, float]:
-    """One free flap of the shipped case (2 prescribed lead-in flaps), with dotted-key
-    overrides of the case file; the thorax pitch [rad] and height change [m] at T/2 and T."""
-    data = tomllib.loads(FREE_FLIGHT_CASE.read_text())
-    data["time"]["flaps"] = 1
-    data["output"] = {"vtk_every_steps": 0, "checkpoint_every_flaps": 0}
-    # it turns past 360 deg within the flap (docs/aerodynamics.md): lift the limit to see T
-    data["free_flight"]["max_attitude_deg"] = 3600.0
-    for key, value in overrides.items():
-        *path, last = key.split(".")
-        table = data
-        for k in path:
-            table = table.setdefault(k, {})
-        table[last] = value
-    case = case_from_mapping(data)
-    result = Simulation(case).run()
-    ds = result.dataset
-    t, q = ds["time"].values, generalized(ds, "q").values
-    i0 = int(np.argmin(np.abs(t)))
-    onset = result.summary["trailing_edge_first_from_s"]
-    out = {"theta_0": float(q[i0, 4]),
-           "te_first_phase": math.inf if onset is None else onset / case.period}
-    for name, frac in (("half", 0.5), ("end", 1.0)):
-        i = int(np.argmin(np.abs(t - frac * case.period)))
-        out[f"theta_{name}"] = float(q[i, 4])
-        out[f"dy_{name}"] = float(q[i, 1] - q[i0, 1])
-    return out

@@ -8,7 +8,7 @@ coupling with a zero-load aerodynamics model).
 from __future__ import annotations
 
 import numpy as np
-from conftest import make_loop
+from simulate_helpers import make_loop
 
 
 def _momentum_drift(loop, q0, qd0, steps):

@@ -9,8 +9,8 @@ O(dt^2) for the quadrature and for AB2, so the mismatch must shrink about 4x whe
 from __future__ import annotations
 
 import numpy as np
-from conftest import make_loop
 from scipy.integrate import trapezoid
+from simulate_helpers import make_loop
 
 
 def _balance(loop, steps):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import tomllib
 
 import pytest
-from conftest import FREE_FLIGHT_CASE, first_free_flap
+from simulate_helpers import FREE_FLIGHT_CASE, first_free_flap
 
 pytestmark = pytest.mark.slow
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import make_loop
+from simulate_helpers import make_loop
 
 
 @pytest.mark.parametrize("aero", ["quasi_steady", "vlm"])

@@ -11,7 +11,7 @@ not of the integrator.)
 from __future__ import annotations
 
 import numpy as np
-from conftest import make_loop
+from simulate_helpers import make_loop
 
 
 def test_simulate_free_flight_ab2_second_order(butterfly_b, kinematics_b) -> None:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import first_free_flap
+from simulate_helpers import first_free_flap
 
 from papilio.io.case import load_case
 from papilio.simulate import Simulation

@@ -9,7 +9,7 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import make_dataset
+from viz_datasets import make_dataset
 
 from papilio.aero import SurfaceKinematics
 from papilio.aero.vlm import LiftingSurface, VortexLatticeModel, mirror_nodes, rectangular_planform

@@ -78,7 +78,7 @@ def load_results(directory: str | Path) -> Any:
     ConfigError
         If the folder or its results.nc is missing or is not a results dataset.
     """
-    from papilio.viz.figures import open_results
+    from papilio.outputs import open_results
 
     run_dir = Path(directory)
     if not run_dir.is_dir():

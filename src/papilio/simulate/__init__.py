@@ -10,6 +10,7 @@
 - :mod:`~papilio.simulate.checkpoint`: saved states (checkpoints, resume, perturbed restarts).
 """
 
+from papilio.outputs import open_results
 from papilio.simulate.checkpoint import SimulationState
 from papilio.simulate.coupling import WING_BODIES, AeroCoupling, CoupledLoads
 from papilio.simulate.loop import DivergenceLimits, StepLoop, StepRecord
@@ -19,7 +20,7 @@ from papilio.simulate.motion import (
     yokoyama2013_default_trajectory,
 )
 from papilio.simulate.null import NullAerodynamics
-from papilio.simulate.results import build_dataset, open_results, write_dataset
+from papilio.simulate.results import build_dataset, write_dataset
 from papilio.simulate.runs import (
     FREE_COORDINATES,
     RunResult,

@@ -196,33 +196,8 @@ def _attr(value: Any) -> Any:
     return value
 
 
-#: Files written before h5py was a dependency (netCDF3 via scipy) stored the global attribute
-#: ``mode`` under this name (scipy's writer keeps its own ``mode`` there); read back as ``mode``.
-_SCIPY_MODE_ATTR = "mode_"
-
 #: The netCDF engine of ``results.nc``: netCDF4/HDF5 through h5netcdf and h5py.
 NETCDF_ENGINE = "h5netcdf"
-
-
-def open_results(path: str) -> xr.Dataset:
-    """Open a ``results.nc`` with the schema's attributes restored.
-
-    Parameters
-    ----------
-    path : str
-        The file.
-
-    Returns
-    -------
-    xarray.Dataset
-        The results (loaded into memory).
-    """
-    import xarray as xr
-
-    ds = xr.open_dataset(path)
-    if _SCIPY_MODE_ATTR in ds.attrs and "mode" not in ds.attrs:
-        ds.attrs["mode"] = ds.attrs.pop(_SCIPY_MODE_ATTR)
-    return ds
 
 
 def write_dataset(dataset: xr.Dataset, path: str) -> str:

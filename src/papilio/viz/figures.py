@@ -41,7 +41,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
-from papilio.outputs import generalized, split_names
+from papilio.outputs import generalized, open_results, split_names
 from papilio.viz.canvas import agg_figure, save_png
 from papilio.viz.scene import Snapshot, draw_snapshot
 
@@ -129,28 +129,6 @@ def _mode(ds: Any) -> str | None:
     """The run mode; netCDF3 files written by papilio.simulate store it as ``mode_``."""
     mode = ds.attrs.get("mode", ds.attrs.get("mode_"))
     return None if mode is None else str(mode)
-
-
-def open_results(path: str | os.PathLike[str]) -> Any:
-    """Open a ``results.nc`` into memory (either netCDF engine), schema attributes restored.
-
-    Parameters
-    ----------
-    path
-        The file.
-
-    Returns
-    -------
-    xarray.Dataset
-        The loaded dataset (the file is closed).
-    """
-    import xarray as xr
-
-    with xr.open_dataset(path) as ds:
-        data = ds.load()
-    if "mode" not in data.attrs and "mode_" in data.attrs:
-        data.attrs["mode"] = data.attrs.pop("mode_")
-    return data
 
 
 def _title(ds: Any, what: str) -> str:

@@ -1,7 +1,9 @@
 """Biot-Savart kernels: the hot loops of the vortex-lattice method, compiled with Numba.
 
-All kernels are float64, parallel over *targets* (each thread owns its output rows, so there
-are no write races) and cached on disk after the first compilation.
+All kernels are float64 (but :func:`lattice_velocities_mixed`), parallel over *targets* (each
+thread owns its output rows, so there are no write races) and cached on disk after the first
+compilation. The two lattice kernels are one source compiled per precision
+(:func:`_lattice_kernel`).
 
 Regularization
 --------------
@@ -165,106 +167,6 @@ def ring_normal_influence(
                     )
 
 
-@njit(parallel=True, fastmath=True, cache=True, nogil=True, error_model="numpy")
-def lattice_velocities(
-    targets: FloatArray,
-    nodes: FloatArray,
-    span_strengths: FloatArray,
-    chord_strengths: FloatArray,
-    row_core_radius_sq: FloatArray,
-    out: FloatArray,
-) -> None:
-    """Add the velocity induced by a vortex-ring lattice, evaluated as unique segments.
-
-    The lattice's segments are the ``(R + 1) x C`` spanwise segments (i, j) -> (i, j + 1) and
-    the ``R x (C + 1)`` chordwise segments (i, j) -> (i + 1, j), each with the net strength of
-    the rings on its two sides. Target-to-node distances are computed once per node and shared
-    by the segments that meet there (a quarter of the square roots of a segment-by-segment
-    evaluation).
-
-    Parameters
-    ----------
-    targets
-        (3, M) target points [m].
-    nodes
-        (3, R + 1, C + 1) lattice nodes [m].
-    span_strengths
-        (R + 1, C) net circulation [m^2/s] of the spanwise segments.
-    chord_strengths
-        (R, C + 1) net circulation [m^2/s] of the chordwise segments.
-    row_core_radius_sq
-        (R + 1,) squared core radius [m^2] of the spanwise segments of each node row; the
-        chordwise segments ending on row i use row i's value.
-    out
-        (3, M) velocities [m/s], incremented in place.
-    """
-    n_rows = nodes.shape[1]
-    n_cols = nodes.shape[2]
-    n_targets = targets.shape[1]
-    # Targets are processed in chunks: the innermost loops run over the chunk's targets
-    # (contiguous, SIMD-friendly), and each node's distance to them is computed once and
-    # shared by the up to four segments that meet at the node.
-    n_chunks = (n_targets + _CHUNK - 1) // _CHUNK
-    for c in prange(n_chunks):
-        m0 = c * _CHUNK
-        n_here = min(n_targets, m0 + _CHUNK) - m0
-        p = np.zeros((3, _CHUNK))
-        for k in range(n_here):
-            p[0, k] = targets[0, m0 + k]
-            p[1, k] = targets[1, m0 + k]
-            p[2, k] = targets[2, m0 + k]
-        acc = np.zeros((3, _CHUNK))
-        # rows[i % 2, :, j, k]: p_k - node(i, j) and its norm, for the current and last row
-        rows = np.empty((2, 4, n_cols, _CHUNK))
-        for i in range(n_rows):
-            cur = rows[i % 2]
-            prev = rows[(i + 1) % 2]
-            for j in range(n_cols):
-                nx = nodes[0, i, j]
-                ny = nodes[1, i, j]
-                nz = nodes[2, i, j]
-                for k in range(_CHUNK):
-                    rx = p[0, k] - nx
-                    ry = p[1, k] - ny
-                    rz = p[2, k] - nz
-                    cur[0, j, k] = rx
-                    cur[1, j, k] = ry
-                    cur[2, j, k] = rz
-                    cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz)
-            core_sq = row_core_radius_sq[i]
-            for j in range(n_cols - 1):  # spanwise segments of row i: (i, j) -> (i, j + 1)
-                _accumulate_segment(cur[:, j], cur[:, j + 1], span_strengths[i, j], core_sq, acc)
-            if i > 0:  # chordwise segments between rows i - 1 and i: (i-1, j) -> (i, j)
-                for j in range(n_cols):
-                    _accumulate_segment(
-                        prev[:, j], cur[:, j], chord_strengths[i - 1, j], core_sq, acc
-                    )
-        for k in range(n_here):
-            out[0, m0 + k] += _INV_4PI * acc[0, k]
-            out[1, m0 + k] += _INV_4PI * acc[1, k]
-            out[2, m0 + k] += _INV_4PI * acc[2, k]
-
-
-@njit(fastmath=True, cache=True, nogil=True, inline="always", error_model="numpy")
-def _accumulate_segment(
-    start: FloatArray, end: FloatArray, strength: float, core_radius_sq: float, acc: FloatArray
-) -> None:
-    """acc[:, k] += 4 pi * velocity of one segment at the chunk's target k.
-
-    ``start[:3, k] = p_k - a`` and ``start[3, k] = |p_k - a|``; ``end`` likewise for b.
-    """
-    if strength == 0.0:
-        return
-    for k in range(start.shape[1]):
-        du, dv, dw = _segment_from_distances(
-            start[0, k], start[1, k], start[2, k], start[3, k],
-            end[0, k], end[1, k], end[2, k], end[3, k], strength, core_radius_sq,
-        )
-        acc[0, k] += du
-        acc[1, k] += dv
-        acc[2, k] += dw
-
-
 @njit(fastmath=True, cache=True, nogil=True, inline="always", error_model="numpy")
 def _segment_from_distances(
     r1x: float, r1y: float, r1z: float, n1: float,
@@ -272,6 +174,14 @@ def _segment_from_distances(
     strength: float, core_radius_sq: float,
 ) -> tuple[float, float, float]:
     """4 pi times the velocity of a segment a->b at p, from r1 = p - a, r2 = p - b, norms."""
+    return _segment_kernel(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, strength, core_radius_sq,
+                           _TINY)
+
+
+@njit(fastmath=True, cache=True, nogil=True, inline="always", error_model="numpy")
+def _segment_kernel(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, strength, core_radius_sq,  # noqa: ANN001
+                    tiny) -> tuple[float, float, float]:  # noqa: ANN001
+    """:func:`_segment_from_distances` in the arguments' precision, ``tiny`` the guard."""
     # One division per interaction: r0.(r1/|r1| - r2/|r2|) over the core-regularized
     # |r1 x r2|^2, with both distances brought onto a common denominator.
     r0x = r1x - r2x
@@ -283,7 +193,7 @@ def _segment_from_distances(
     cross_sq = cx * cx + cy * cy + cz * cz
     l0_sq = r0x * r0x + r0y * r0y + r0z * r0z
     dot = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (r0x * r2x + r0y * r2y + r0z * r2z) * n1
-    k = strength * dot / ((cross_sq + core_radius_sq * l0_sq) * n1 * n2 + _TINY)
+    k = strength * dot / ((cross_sq + core_radius_sq * l0_sq) * n1 * n2 + tiny)
     return k * cx, k * cy, k * cz
 
 
@@ -310,35 +220,103 @@ def segment_from_endpoints(
     )
 
 
-# Targets per chunk of lattice_velocities_mixed: 64 float32 lanes are four 512-bit vectors.
-_CHUNK32 = 64
-# The float32 kernel's guard against 0/0 (targets on end nodes, zero-length segments): above
-# float32's smallest normal number, far below any denominator a lattice in metres produces
-# (1e-22 m^6 for a 10 um segment 1 mm from its target).
-_TINY32 = np.float32(1e-37)
+def _lattice_kernel(work: type, chunk: int, tiny: float, row_sums: bool, doc: str):  # noqa: ANN202
+    """Compile the lattice kernel for one working precision (one source, two kernels).
+
+    Parameters
+    ----------
+    work
+        ``np.float64`` or ``np.float32``: the type of the per-segment arithmetic (the
+        target-to-node distances, the strengths, the core radius and the segment sums).
+    chunk
+        Targets per chunk (a compile-time constant, so the inner loops vectorize).
+    tiny
+        Guard added to the kernel's denominator (:data:`_TINY`, :data:`_TINY32`).
+    row_sums
+        Sum each node row's segments in ``work`` and add the row to a float64 total
+        (float32); ``False``: every segment straight into the total (float64).
+    doc
+        The kernel's docstring.
+
+    Returns
+    -------
+    numba.core.registry.CPUDispatcher
+        The kernel, with the signature and behaviour of :func:`lattice_velocities`.
+
+    Notes
+    -----
+    Numba caches a closure on disk like a module-level function, its key including the values
+    it closes over (here a type, numbers and a flag, the same in every process).
+    """
+    guard = work(tiny)
+
+    def kernel(targets, nodes, span_strengths, chord_strengths, row_core_radius_sq,  # noqa: ANN001
+               out) -> None:  # noqa: ANN001
+        n_rows = nodes.shape[1]
+        n_cols = nodes.shape[2]
+        n_targets = targets.shape[1]
+        # Targets are processed in chunks: the innermost loops run over the chunk's targets
+        # (contiguous, SIMD-friendly), and each node's distance to them is computed once and
+        # shared by the up to four segments that meet at the node.
+        n_chunks = (n_targets + chunk - 1) // chunk
+        for c in prange(n_chunks):
+            m0 = c * chunk
+            n_here = min(n_targets, m0 + chunk) - m0
+            p = np.zeros((3, chunk))
+            for k in range(n_here):
+                p[0, k] = targets[0, m0 + k]
+                p[1, k] = targets[1, m0 + k]
+                p[2, k] = targets[2, m0 + k]
+            total = np.zeros((3, chunk))
+            # the segment sums in the working precision: the whole total (row_sums False)
+            # or the current node row's (row_sums True, added to the total row by row)
+            acc = np.zeros((3, chunk), dtype=work)
+            # rows[i % 2, :, j, k]: p_k - node(i, j) and its norm, for the current and last
+            # row, differences taken in float64 then stored in the working precision
+            rows = np.empty((2, 4, n_cols, chunk), dtype=work)
+            for i in range(n_rows):
+                cur = rows[i % 2]
+                prev = rows[(i + 1) % 2]
+                for j in range(n_cols):
+                    nx = nodes[0, i, j]
+                    ny = nodes[1, i, j]
+                    nz = nodes[2, i, j]
+                    for k in range(chunk):
+                        rx = p[0, k] - nx
+                        ry = p[1, k] - ny
+                        rz = p[2, k] - nz
+                        cur[0, j, k] = rx
+                        cur[1, j, k] = ry
+                        cur[2, j, k] = rz
+                        cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz)
+                core_sq = work(row_core_radius_sq[i])
+                for j in range(n_cols - 1):  # spanwise segments of row i: (i, j) -> (i, j + 1)
+                    _accumulate_segment(cur[:, j], cur[:, j + 1], work(span_strengths[i, j]),
+                                        core_sq, guard, acc)
+                if i > 0:  # chordwise segments between rows i - 1 and i: (i-1, j) -> (i, j)
+                    for j in range(n_cols):
+                        _accumulate_segment(prev[:, j], cur[:, j],
+                                            work(chord_strengths[i - 1, j]), core_sq, guard, acc)
+                if row_sums:
+                    for k in range(chunk):
+                        total[0, k] += acc[0, k]
+                        total[1, k] += acc[1, k]
+                        total[2, k] += acc[2, k]
+                    acc[:] = 0.0
+            # one of the two is zero: the total (no row sums) or the last row's sums (added)
+            for k in range(n_here):
+                out[0, m0 + k] += _INV_4PI * (total[0, k] + acc[0, k])
+                out[1, m0 + k] += _INV_4PI * (total[1, k] + acc[1, k])
+                out[2, m0 + k] += _INV_4PI * (total[2, k] + acc[2, k])
+
+    kernel.__doc__ = doc
+    # its own name: Numba names the cache files after it (one index file per kernel)
+    kernel.__name__ = kernel.__qualname__ = f"lattice_velocities_{work.__name__}"
+    return njit(parallel=True, fastmath=True, cache=True, nogil=True, error_model="numpy")(kernel)
 
 
-@njit(parallel=True, fastmath=True, cache=True, nogil=True, error_model="numpy")
-def lattice_velocities_mixed(
-    targets: FloatArray,
-    nodes: FloatArray,
-    span_strengths: FloatArray,
-    chord_strengths: FloatArray,
-    row_core_radius_sq: FloatArray,
-    out: FloatArray,
-) -> None:
-    """:func:`lattice_velocities` with the per-segment arithmetic in float32.
-
-    Why: the per-segment division is the kernel's bottleneck, and float32 divides twice as
-    many lanes per instruction at a fraction of the latency. What stays float64: the target
-    and node coordinates, their differences (so no digits are lost to the distance from the
-    origin), and the sums over node rows (each row's segments are summed in float32, at most
-    a few tens of terms, then added to a float64 total). The result differs from
-    :func:`lattice_velocities` by a relative ~1e-6 of the local velocity
-    (``tests/aero/test_aero_vlm_kernels.py`` bounds it on a rolled-up butterfly wake);
-    the solver can use it for the free wake's own convection velocities
-    (``VortexLatticeModel(wake_precision="mixed")``), never for loads or the circulation.
-
+#: The lattice kernels' parameters (one signature, two precisions).
+_LATTICE_PARAMETERS = """
     Parameters
     ----------
     targets
@@ -355,82 +333,57 @@ def lattice_velocities_mixed(
     out
         (3, M) velocities [m/s], incremented in place.
     """
-    n_rows = nodes.shape[1]
-    n_cols = nodes.shape[2]
-    n_targets = targets.shape[1]
-    n_chunks = (n_targets + _CHUNK32 - 1) // _CHUNK32
-    for c in prange(n_chunks):
-        m0 = c * _CHUNK32
-        n_here = min(n_targets, m0 + _CHUNK32) - m0
-        p = np.zeros((3, _CHUNK32))
-        for k in range(n_here):
-            p[0, k] = targets[0, m0 + k]
-            p[1, k] = targets[1, m0 + k]
-            p[2, k] = targets[2, m0 + k]
-        acc = np.zeros((3, _CHUNK32))
-        row_acc = np.empty((3, _CHUNK32), dtype=np.float32)
-        rows = np.empty((2, 4, n_cols, _CHUNK32), dtype=np.float32)
-        for i in range(n_rows):
-            cur = rows[i % 2]
-            prev = rows[(i + 1) % 2]
-            for j in range(n_cols):
-                nx = nodes[0, i, j]
-                ny = nodes[1, i, j]
-                nz = nodes[2, i, j]
-                for k in range(_CHUNK32):
-                    rx = p[0, k] - nx
-                    ry = p[1, k] - ny
-                    rz = p[2, k] - nz
-                    cur[0, j, k] = np.float32(rx)
-                    cur[1, j, k] = np.float32(ry)
-                    cur[2, j, k] = np.float32(rz)
-                    cur[3, j, k] = np.float32(np.sqrt(rx * rx + ry * ry + rz * rz))
-            core_sq = np.float32(row_core_radius_sq[i])
-            row_acc[:] = 0.0
-            for j in range(n_cols - 1):
-                _accumulate_segment32(
-                    cur[:, j], cur[:, j + 1], np.float32(span_strengths[i, j]), core_sq, row_acc
-                )
-            if i > 0:
-                for j in range(n_cols):
-                    _accumulate_segment32(
-                        prev[:, j], cur[:, j], np.float32(chord_strengths[i - 1, j]), core_sq,
-                        row_acc,
-                    )
-            for k in range(_CHUNK32):
-                acc[0, k] += row_acc[0, k]
-                acc[1, k] += row_acc[1, k]
-                acc[2, k] += row_acc[2, k]
-        for k in range(n_here):
-            out[0, m0 + k] += _INV_4PI * acc[0, k]
-            out[1, m0 + k] += _INV_4PI * acc[1, k]
-            out[2, m0 + k] += _INV_4PI * acc[2, k]
+
+_LATTICE_DOC = """Add the velocity induced by a vortex-ring lattice, evaluated as unique segments.
+
+    The lattice's segments are the ``(R + 1) x C`` spanwise segments (i, j) -> (i, j + 1) and
+    the ``R x (C + 1)`` chordwise segments (i, j) -> (i + 1, j), each with the net strength of
+    the rings on its two sides. Target-to-node distances are computed once per node and shared
+    by the segments that meet there (a quarter of the square roots of a segment-by-segment
+    evaluation). All float64 (compiled by :func:`_lattice_kernel`).
+    """ + _LATTICE_PARAMETERS
+
+lattice_velocities = _lattice_kernel(np.float64, _CHUNK, _TINY, False, _LATTICE_DOC)
 
 
 @njit(fastmath=True, cache=True, nogil=True, inline="always", error_model="numpy")
-def _accumulate_segment32(start, end, strength, core_radius_sq, acc) -> None:  # noqa: ANN001
-    """:func:`_accumulate_segment` in float32 (all arguments float32)."""
+def _accumulate_segment(start, end, strength, core_radius_sq, tiny, acc) -> None:  # noqa: ANN001
+    """acc[:, k] += 4 pi * velocity of one segment at the chunk's target k.
+
+    ``start[:3, k] = p_k - a`` and ``start[3, k] = |p_k - a|``; ``end`` likewise for b. All
+    in one precision (float64, or float32 for :func:`lattice_velocities_mixed`), ``tiny``
+    the denominator's guard in that precision.
+    """
     if strength == 0.0:
         return
     for k in range(start.shape[1]):
-        r1x = start[0, k]
-        r1y = start[1, k]
-        r1z = start[2, k]
-        n1 = start[3, k]
-        r2x = end[0, k]
-        r2y = end[1, k]
-        r2z = end[2, k]
-        n2 = end[3, k]
-        r0x = r1x - r2x
-        r0y = r1y - r2y
-        r0z = r1z - r2z
-        cx = r1y * r2z - r1z * r2y
-        cy = r1z * r2x - r1x * r2z
-        cz = r1x * r2y - r1y * r2x
-        cross_sq = cx * cx + cy * cy + cz * cz
-        l0_sq = r0x * r0x + r0y * r0y + r0z * r0z
-        dot = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (r0x * r2x + r0y * r2y + r0z * r2z) * n1
-        kk = strength * dot / ((cross_sq + core_radius_sq * l0_sq) * n1 * n2 + _TINY32)
-        acc[0, k] += kk * cx
-        acc[1, k] += kk * cy
-        acc[2, k] += kk * cz
+        du, dv, dw = _segment_kernel(
+            start[0, k], start[1, k], start[2, k], start[3, k],
+            end[0, k], end[1, k], end[2, k], end[3, k], strength, core_radius_sq, tiny,
+        )
+        acc[0, k] += du
+        acc[1, k] += dv
+        acc[2, k] += dw
+
+
+# Targets per chunk of lattice_velocities_mixed: 64 float32 lanes are four 512-bit vectors.
+_CHUNK32 = 64
+# The float32 kernel's guard against 0/0 (targets on end nodes, zero-length segments): above
+# float32's smallest normal number, far below any denominator a lattice in metres produces
+# (1e-22 m^6 for a 10 um segment 1 mm from its target).
+_TINY32 = 1e-37
+
+_MIXED_DOC = """:func:`lattice_velocities` with the per-segment arithmetic in float32.
+
+    Why: the per-segment division is the kernel's bottleneck, and float32 divides twice as
+    many lanes per instruction at a fraction of the latency. What stays float64: the target
+    and node coordinates, their differences (so no digits are lost to the distance from the
+    origin), and the sums over node rows (each row's segments are summed in float32, at most
+    a few tens of terms, then added to a float64 total). The result differs from
+    :func:`lattice_velocities` by a relative ~1e-6 of the local velocity
+    (``tests/aero/test_aero_vlm_kernels.py`` bounds it on a rolled-up butterfly wake);
+    the solver can use it for the free wake's own convection velocities
+    (``VortexLatticeModel(wake_precision="mixed")``), never for loads or the circulation.
+    """ + _LATTICE_PARAMETERS
+
+lattice_velocities_mixed = _lattice_kernel(np.float32, _CHUNK32, _TINY32, True, _MIXED_DOC)

@@ -1,11 +1,12 @@
-"""Synthetic results datasets in the results schema (papilio.outputs), for figure tests."""
+"""Synthetic results datasets in the results schema (papilio.outputs), for figure tests.
+
+A module of its own, not the conftest: test files import it by a name no other test folder
+uses (``from conftest import ...`` picks whichever folder's conftest pytest loaded last).
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
-import pytest
 import xarray as xr
 
 from papilio.outputs import split_names
@@ -92,9 +93,3 @@ def make_dataset(mode: str = "prescribed", n_time: int = 41, flaps: int = 1) -> 
         "body": ("body", list(BODIES)),
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)
-
-
-@pytest.fixture
-def dataset_factory() -> Callable[..., xr.Dataset]:
-    """``make_dataset(mode, n_time, flaps)``."""
-    return make_dataset
