@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -10,6 +12,7 @@ from papilio.aero.vlm import LiftingSurface, VortexLatticeModel, rectangular_pla
 from papilio.aero.vlm.leading_edge_shedding import first_panel_factor
 from papilio.aero.vlm.segments import net_segment_strengths
 from papilio.errors import ConfigError
+from papilio.io.vtk import VtkSeriesWriter, read_vtk_xml
 
 CHORD = 1.0
 CRIT = 0.18
@@ -187,3 +190,17 @@ def test_impulsive_start_at_30_deg_moves_the_centre_of_pressure_to_the_separated
     assert xcp_shed == pytest.approx(xcp_ref, abs=0.05)
     assert xcp_lesp == pytest.approx(0.25, abs=0.02)  # attached flow: the quarter chord
     assert cn_ref < cn_shed < cn_lesp
+
+
+def test_vtk_wake_series_holds_the_leading_edge_sheets(tmp_path: Path) -> None:
+    writer = VtkSeriesWriter(tmp_path)
+    for n, model, loads in _shedding_run(steps=14):
+        writer.add_step(n * CHORD / 4, model, [loads])
+    writer.close()
+    wake = read_vtk_xml(tmp_path / "vtk" / "wake_000013.vtp")
+    grids = [*model.wakes, *model.leading_edge_wakes]
+    assert np.any(model.leading_edge_wakes[0].strengths)
+    np.testing.assert_array_equal(
+        wake["points"], np.concatenate([w.nodes.reshape(-1, 3) for w in grids]))
+    np.testing.assert_array_equal(
+        wake["cell_data"]["circulation"], np.concatenate([w.strengths.ravel() for w in grids]))
