@@ -84,3 +84,43 @@ def test_perturbation_enters_the_checkpoint_identity() -> None:
     st = sim.state()
     with pytest.raises(ConfigError, match="perturbation"):
         Simulation.from_state(_case(), st)
+
+
+@pytest.mark.parametrize("key", ["z_m", "zdot_m_s", "phi_t1_rad", "phi_t3_rad", "roll_rad",
+                                 "yaw_rad", "yawdot_rad_s"])
+def test_lateral_perturbation_of_a_longitudinal_flight_is_refused(tmp_path, capsys,
+                                                                  key) -> None:
+    """A longitudinal flight holds z_t, roll and yaw on their prescribed values, so nothing
+    lateral can be perturbed: ``[perturbation]`` has only longitudinal keys (y_m, theta_t_rad,
+    xdot_m_s, ydot_m_s, thetadot_t_rad_s), a lateral one is refused naming it (one line, exit
+    2, no output folder), never dropped silently."""
+    import tomli_w
+
+    from papilio.cli import main
+
+    data = {**BASE, "free_flight": {"prescribed_flaps": 1, "longitudinal": True},
+            "perturbation": {"y_m": 1e-3, key: 0.01}}
+    with pytest.raises(ConfigError, match=rf"^perturbation\.{key} = 0\.01: unknown key"):
+        case_from_mapping(data)
+    path = tmp_path / "case.toml"
+    path.write_bytes(tomli_w.dumps(data).encode())
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"perturbation.{key}" in err[0], err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_state_perturbed_off_the_longitudinal_coordinates_is_refused() -> None:
+    """The Python route (SimulationState.perturbed) refuses a change of z_t, roll or yaw in a
+    longitudinal flight instead of letting the next step reset it."""
+    case = _case(free_flight={"prescribed_flaps": 0, "longitudinal": True})
+    sim = Simulation(case)
+    sim.run()
+    state = sim.state()
+    for i in (2, 3, 5):  # z_t, phi_t1 (roll), phi_t3 (yaw)
+        dq = np.zeros(15)
+        dq[i] = 1e-3
+        with pytest.raises(ValueError, match="prescribed"):
+            state.perturbed(dq)
+        with pytest.raises(ValueError, match="prescribed"):
+            state.perturbed(None, dq)
