@@ -65,9 +65,12 @@ def test_summary_is_from_every_step_whatever_record_every(every: int) -> None:
     assert t[-1] == full.dataset["time"].values[-1]  # the last instant is always kept
 
 
-def test_a_folder_with_another_runs_results_is_refused(tmp_path: Path, capsys,
-                                                       no_figures) -> None:
-    out = tmp_path / "out"
+@pytest.mark.parametrize("relative", [False, True])
+def test_a_folder_with_another_runs_results_is_refused(tmp_path: Path, capsys, no_figures,
+                                                       monkeypatch, relative: bool) -> None:
+    # relative: --out given from the working folder (the manifest lists absolute paths)
+    monkeypatch.chdir(tmp_path)
+    out = Path("out") if relative else tmp_path / "out"
     case = _file(tmp_path)
     assert main(["run", str(case), "--out", str(out), "--quiet"]) == 0
     before = (out / "results.nc").read_bytes()
@@ -75,6 +78,7 @@ def test_a_folder_with_another_runs_results_is_refused(tmp_path: Path, capsys,
     assert main(["run", str(case), "--out", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "--overwrite" in err and "--resume" in err and len(err.strip().splitlines()) == 1
+    assert "checkpoint.npz" in err and "results.nc" in err and "internal" not in err
     assert (out / "results.nc").read_bytes() == before  # untouched
     assert main(["run", str(case), "--out", str(out), "--overwrite", "--resume"]) == 2
 

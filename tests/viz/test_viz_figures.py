@@ -172,3 +172,17 @@ def test_plot_all_reads_what_simulate_writes(tmp_path: Path) -> None:
     results.write_dataset(make_dataset("free_flight", 21), str(path))
     stems = {p.stem for p in figures.plot_all(path, tmp_path / "figures")}
     assert "thorax_coordinates" in stems and "sensor_loads" not in stems
+
+
+@pytest.mark.parametrize(("out", "why"), [("afile", "exists and is not a folder"),
+                                          ("afile/sub", "is a file, not a folder"),
+                                          ("", "give a folder name")])
+def test_plot_out_that_is_not_a_folder_is_one_line(tmp_path: Path, capsys, out: str,
+                                                   why: str) -> None:
+    write_results(make_dataset("tethered", 21), tmp_path / "results.nc")
+    (tmp_path / "afile").write_text("mine")
+    arg = str(tmp_path / out) if out else out
+    assert main(["plot", str(tmp_path), "--out", arg]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("papilio: error: --out = ") and why in err and "\n" not in err
+    assert (tmp_path / "afile").read_text() == "mine" and not (tmp_path / "figures").exists()

@@ -109,12 +109,15 @@ def run_plot(args: argparse.Namespace) -> int:
     int
         Exit code (0).
     """
+    from papilio.files import output_folder
     from papilio.viz.figures import plot_all
 
     if not args.dir.strip():
         raise ConfigError(f"DIR = {args.dir!r}: give the run folder (it holds results.nc)")
     data = load_results(args.dir)
-    out = Path(args.out) if args.out else Path(args.dir) / "figures"
+    # checked (and created) after the results are read: a bad DIR leaves nothing behind
+    out = (output_folder(args.out) if args.out is not None
+           else output_folder(str(Path(args.dir) / "figures"), "DIR/figures"))
     vtk_dir = Path(args.dir) / "vtk"
     try:
         snapshot, tracers = _last_snapshot(vtk_dir), _last_tracers(vtk_dir)

@@ -459,7 +459,8 @@ def previous_run_files(out: Path) -> list[Path]:
     Returns
     -------
     list of pathlib.Path
-        Files inside ``out`` (never outside it), sorted.
+        Files inside ``out`` (never outside it), resolved (the manifest lists them from the
+        working folder of that run, ``out`` may be relative), sorted.
     """
     found: set[Path] = set()
     manifest = out / MANIFEST
@@ -477,7 +478,7 @@ def previous_run_files(out: Path) -> list[Path]:
     found.update(out / n for n in RUN_FILES if (out / n).is_file())
     for pattern in RUN_PATTERNS:
         found.update(p for p in out.glob(pattern) if p.is_file())
-    return sorted(found)
+    return sorted({p.resolve() for p in found})
 
 
 def claim_output_folder(out: Path, overwrite: bool, resume: bool) -> list[Path]:
@@ -510,7 +511,8 @@ def claim_output_folder(out: Path, overwrite: bool, resume: bool) -> list[Path]:
     removed = remove_stale_temporaries(out)
     old = previous_run_files(out)
     if old and not (overwrite or resume):
-        names = ", ".join(sorted({str(p.relative_to(out)).split("/")[0] for p in old})[:4])
+        root = out.resolve()
+        names = ", ".join(sorted({p.relative_to(root).parts[0] for p in old})[:4])
         raise ConfigError(f"--out = {str(out)!r}: holds the results of another run ({names}); "
                           "give --overwrite to replace them or --resume to continue that run")
     if overwrite:
