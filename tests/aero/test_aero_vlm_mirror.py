@@ -13,7 +13,7 @@ import pytest
 
 from papilio.aero import SurfaceKinematics
 from papilio.aero.vlm import LiftingSurface, VortexLatticeModel, mirror_nodes, rectangular_planform
-from papilio.aero.vlm.mirror import MirrorPair, MirrorSymmetry
+from papilio.aero.vlm.mirror import MirrorPair, MirrorSymmetry, MirrorSymmetryWarning
 from papilio.dynamics.frames import rot_x
 from papilio.errors import ConfigError
 
@@ -135,7 +135,9 @@ def test_asymmetric_kinematics_are_refused_or_computed_in_full() -> None:
         _run(_model(False, True), pose, 3)
     lenient = _model(False, True, mirror_strict=False)
     full = _model(False, False)
-    loads_lenient, loads_full = _run(lenient, pose, 10), _run(full, pose, 10)
+    with pytest.warns(MirrorSymmetryWarning, match="dropped"):
+        loads_lenient = _run(lenient, pose, 10)
+    loads_full = _run(full, pose, 10)
     assert lenient.mirror is None  # dropped at the first (asymmetric) step
     for a, b in zip(loads_lenient, loads_full, strict=True):
         assert np.array_equal(a[1].force, b[1].force)

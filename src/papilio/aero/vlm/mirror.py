@@ -50,6 +50,12 @@ SYMMETRY_MODES = ("auto", "mirror", "none")
 MIRROR_TOLERANCE = 1e-9
 
 
+class MirrorSymmetryWarning(UserWarning):
+    """A model that used the mirror symmetry computes every surface from now on (its
+    kinematics or a restored state were not mirror-symmetric; the results stay right, only
+    the saving is lost)."""
+
+
 @dataclass(frozen=True)
 class MirrorPair:
     """Surface ``image`` is the reflection of surface ``source``.

@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -69,7 +70,13 @@ from papilio.aero.vlm.kernels import (
 )
 from papilio.aero.vlm.lattice import LiftingSurface
 from papilio.aero.vlm.leading_edge import DEFAULT_LESP_CRITICAL, LeadingEdgeModel
-from papilio.aero.vlm.mirror import MIRROR_TOLERANCE, MirrorPair, MirrorSymmetry, detect_pairs
+from papilio.aero.vlm.mirror import (
+    MIRROR_TOLERANCE,
+    MirrorPair,
+    MirrorSymmetry,
+    MirrorSymmetryWarning,
+    detect_pairs,
+)
 from papilio.aero.vlm.segments import (
     lattice_segments,
     net_segment_strengths,
@@ -387,7 +394,8 @@ class VortexLatticeModel(AerodynamicModel):
     mirror_strict
         What a step whose kinematics (or a restored state) are not mirror-symmetric does:
         True (default) raises :class:`~papilio.errors.ConfigError`; False drops the symmetry
-        for the rest of the run and computes every surface (``aerodynamics.symmetry =
+        for the rest of the run, computes every surface and says so once
+        (:class:`~papilio.aero.vlm.mirror.MirrorSymmetryWarning`; ``aerodynamics.symmetry =
         "auto"``, where the symmetry was inferred from the case).
     """
 
@@ -880,6 +888,8 @@ class VortexLatticeModel(AerodynamicModel):
         """A step or state that is not mirror-symmetric: raise (strict) or drop the mirror."""
         if self.mirror_strict:
             raise ConfigError(f"mirror symmetry at t = {time:.6g} s: {why}")
+        warnings.warn(f"mirror symmetry dropped at t = {time:.6g} s, every surface computed "
+                      f"from now on: {why}", MirrorSymmetryWarning, stacklevel=3)
         self.mirror = None
         self._mirror_request = None
 
