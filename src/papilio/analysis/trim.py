@@ -82,8 +82,10 @@ The wake
 Each flight starts from the map's base state (wake included; see
 :mod:`papilio.analysis.periodic`). After phase 1 converges the map is re-based on the
 orbit's own state one period later (``wake_updates`` times; default 2 with a vortex-lattice
-wake that lives 2 periods, else 0) and phase 1 is repeated from the solution: the final
-orbit starts from a wake made by itself.
+wake that lives 2 periods, else 0) and phase 1 is repeated from the solution (its body state,
+the gauges moved with the new base): the final orbit starts from a wake made by itself. A
+stage that ends unconverged (``max_iterations``) is re-based too: a continuation on the wake
+for searches whose start wake (the prescribed lead-in's) is far from the orbit's.
 """
 
 from __future__ import annotations
@@ -622,7 +624,14 @@ def solve_orbit(
             x, p = prob.point(z)
             if stage < wake_updates:
                 pmap = pmap.rebased(x, p)
-                x = pmap.x0.copy()
+                # the next stage starts from this stage's solution in the wake it made; only
+                # the gauges take the new base's values (the body stays where its wake is).
+                # (Starting from the flown end state instead is the same at a converged stage
+                # and far off at an unconverged one: the lattice search of B went from 36 to
+                # 130 that way.)
+                gauges = set(getattr(pmap, "gauge_states", ()))
+                x = np.array([pmap.x0[i] if n in gauges else x[i]
+                              for i, n in enumerate(pmap.state_names)])
                 p = pmap.p0.copy()
                 counter["flights"] += 1
         r, e = prob.evaluate(z)
