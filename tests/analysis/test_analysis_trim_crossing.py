@@ -86,3 +86,47 @@ def test_the_check_can_be_turned_off() -> None:
     res = solve_orbit(fenced, tolerance=1e-9, max_iterations=30, fd_step=1e-6,
                       avoid_crossing=False)
     assert res.converged and res.rejected == 0 and min(fenced.flown) < 0.05
+
+
+@dataclass
+class _Rebasing(ForcedDuffing):
+    """A toy whose ``rebased`` map starts from the flown end state (as PeriodMap's does)."""
+
+    start: np.ndarray | None = None
+    first_flights: list[np.ndarray] = field(default_factory=list)
+    rebases: int = 0
+
+    @property
+    def x0(self) -> np.ndarray:  # type: ignore[override]
+        return ForcedDuffing().x0 if self.start is None else self.start
+
+    def fly(self, x, p=None, periods=1, trajectory=False):  # type: ignore[no-untyped-def]
+        if not self.first_flights or len(self.first_flights) <= self.rebases:
+            self.first_flights.append(np.array(x, dtype=float))
+        return super().fly(x, p, periods, trajectory)
+
+    def rebased(self, x, p, periods=1):  # type: ignore[no-untyped-def]
+        end = self.fly(x, p, periods).state
+        return _Rebasing(start=end, first_flights=self.first_flights,
+                         rebases=self.rebases + 1)
+
+
+def test_a_wake_update_after_an_unconverged_stage_keeps_the_stage_solution() -> None:
+    # one iteration per stage cannot converge from this start: the next stage must start
+    # from the stage's solution (its non-gauge states), not from the flown end state, with
+    # the gauge s taken from the new base
+    toy = _Rebasing()
+    res = solve_orbit(toy, tolerance=1e-12, max_iterations=1, fd_step=1e-6, wake_updates=2)
+    assert len(toy.first_flights) == 3
+    stage0, stage1 = toy.first_flights[0], toy.first_flights[1]
+    end0 = ForcedDuffing().fly(*_solution_of_one_iteration()).state
+    np.testing.assert_allclose(stage1[:2], _solution_of_one_iteration()[0][:2], rtol=1e-12)
+    assert stage1[2] == end0[2]  # the gauge moved with the base
+    assert not np.allclose(stage1[:2], end0[:2])  # not the flown end state
+    assert stage0[2] == ForcedDuffing().x0[2]
+    assert res.iterations >= 3
+
+
+def _solution_of_one_iteration() -> tuple[np.ndarray, np.ndarray]:
+    one = solve_orbit(ForcedDuffing(), tolerance=1e-12, max_iterations=1, fd_step=1e-6)
+    return one.x0, one.p0
