@@ -177,6 +177,8 @@ def _plate_slip(cells_per_side: int, mdf: int) -> float:
     return float(np.sqrt(np.mean(np.sum((u - vel)[inner] ** 2, axis=1)))) / speed
 
 
+# the suite's largest Navier-Stokes test (a 33 x 24 x 24 grid): in CI's slow step, unchanged
+@pytest.mark.slow
 def test_no_slip_error_decreases_with_refinement_and_forcing_iterations():
     coarse = _plate_slip(4, 2)
     fine = _plate_slip(8, 2)
