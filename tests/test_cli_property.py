@@ -118,6 +118,7 @@ def test_bad_option_values_are_one_line_exit_2(cases: list[list[str]], tmp_path:
     assert rc == 2, (words, rc, cap.err)
     assert len(lines) == 1, (words, cap.err)
     assert "Traceback" not in cap.err and "internal error" not in cap.err, (words, cap.err)
+    assert "np.float" not in cap.err and "np.int" not in cap.err, (words, cap.err)  # no reprs
 
 
 # the inputs named in issue 8 (and what the message must name)
@@ -131,6 +132,8 @@ ISSUE_INPUTS = [
     (["plot", "{file}", "--out", "{file}"], ""),
     (["mechanism", "sensitivity", "--out", "{file}"], "not a folder"),
     (["mechanism", "--lengths", "6e300,1,1,1,1"], "--lengths"),
+    # the lengths are given in mm: the message speaks mm, not metres
+    (["mechanism", "--lengths", "60,1,1,1,1"], "= 61 mm"),
     (["verify", "impulsive-start", "--aspect-ratio", "4", "--spanwise", "100000"],
      "--spanwise"),
     (["verify", "impulsive-start", "--aspect-ratio", "4", "--until", "1e9"], "--until"),
@@ -151,7 +154,7 @@ def test_issue_inputs_one_line(argv: list[str], names: str, tmp_path: Path, caps
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert names in err and len(err.strip().splitlines()) == 1, err
-    assert "Traceback" not in err
+    assert "Traceback" not in err and "np.float" not in err
 
 
 def test_closed_pipe_is_one_line(capsys, monkeypatch) -> None:
@@ -166,3 +169,27 @@ def test_closed_pipe_is_one_line(capsys, monkeypatch) -> None:
     err = capsys.readouterr().err
     assert "pipe" in err and len(err.strip().splitlines()) == 1
 
+
+def test_verify_prints_a_progress_line_before_each_group(capsys, monkeypatch) -> None:
+    """``papilio verify`` (about 20 s) says on stderr which group of cases it runs, before
+    running it; stdout keeps only the table or the JSON."""
+    import json
+
+    import papilio.verification as verification
+    from papilio.verification.cases import VerificationResult
+
+    seen: list[str] = []
+
+    def fake_run_all(progress=None):  # the groups' order and progress calls of run_all
+        rows = []
+        for name in ("group one", "group two"):
+            progress(name)
+            seen.append(capsys.readouterr().err)  # printed before the group runs
+            rows.append(VerificationResult(name, 1.0, 1.0, 0.0, 1e-3))
+        return rows
+
+    monkeypatch.setattr(verification, "run_all", fake_run_all)
+    assert main(["verify", "--json"]) == 0
+    assert seen == ["papilio verify: group one ...\n", "papilio verify: group two ...\n"]
+    out = capsys.readouterr().out
+    assert [r["case"] for r in json.loads(out)] == ["group one", "group two"]

@@ -98,6 +98,7 @@ def test_io_case_malformed_only_config_error(case: tuple[dict, list[str], str]) 
     except ConfigError as err:
         msg = str(err)
         assert msg and "\n" not in msg.strip()
+        assert "np.float" not in msg and "np.int" not in msg, msg  # values, not numpy reprs
         # the message names a key path: one of the mutated keys or a section above them (the
         # mode and the animal decide which other keys apply, so they may be named too)
         known = set(names) | {"animal", "mode"}
