@@ -9,7 +9,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-import control
 from papilio.cli import main
 from papilio.control.flyer_attitude import (
     AXES,
@@ -71,6 +70,7 @@ def test_euler_kinematics_round_trip_and_rotation_signs() -> None:
 
 
 def test_averaged_pid_step_meets_the_spec_on_the_coupled_model(design) -> None:
+    import control  # python-control (and pyplot) only where used: not at collection
     # tuned per axis; checked on the coupled averaged model (all three loops closed)
     sys = closed_loop_averaged(design)
     assert np.all(np.real(control.poles(sys)) < 0.0)

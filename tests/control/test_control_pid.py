@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-import control
 from papilio.control.pid import (
     AxisModel,
     PidLoop,
@@ -24,6 +23,7 @@ from papilio.errors import ConfigError
     AxisModel(b=1.0e5, a_v=-146.9, a_x=-99.2),  # heavily damped roll: the kd = 0 branch
 ])
 def test_placed_poles_are_the_closed_loop_poles(model: AxisModel) -> None:
+    import control  # python-control (and pyplot) only where used: not at collection
     spec = PoleSpec(omega=4.7, zeta=0.8, n=1.0)
     g = place_pid(model, spec)
     assert g.kd >= 0.0
@@ -36,6 +36,7 @@ def test_placed_poles_are_the_closed_loop_poles(model: AxisModel) -> None:
 
 
 def test_step_metrics_agree_with_python_control_step_info() -> None:
+    import control  # python-control (and pyplot) only where used: not at collection
     # an independent computation of the same figures on an underdamped closed loop
     model = AxisModel(b=2.0e4, a_v=-1.1, a_x=20.5)
     sys = closed_loop(model, place_pid(model, PoleSpec(omega=5.0, zeta=0.5)))
