@@ -19,8 +19,9 @@ demo: $(STAMP)
 	$(BIN)/papilio demo --out out/demo --overwrite
 
 # one pytest worker per core (pytest-xdist; a test file stays on one worker, so its module
-# fixtures are computed once); each worker's Numba runs one thread, so the
-# workers do not oversubscribe the cores
+# fixtures are computed once; tests/conftest.py hands the longest files out first); each
+# worker's Numba (and XLA, tests/aero/conftest.py) runs one thread, so the workers do not
+# oversubscribe the cores
 test: $(STAMP)
 	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n auto --dist loadfile
 
