@@ -129,7 +129,7 @@ ISSUE_INPUTS = [
     (["run", "cases/yokoyama2013_tethered.toml", "--out", "o", "--flaps", "99999999"],
      "--flaps"),
     (["demo", "--out", "{file}"], "not a folder"),
-    (["plot", "{file}", "--out", "{file}"], ""),
+    (["plot", "{file}", "--out", "{file}"], "DIR = "),  # DIR checked first
     (["mechanism", "sensitivity", "--out", "{file}"], "not a folder"),
     (["mechanism", "--lengths", "6e300,1,1,1,1"], "--lengths"),
     # the lengths are given in mm: the message speaks mm, not metres
