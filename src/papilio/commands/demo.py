@@ -5,9 +5,10 @@ the shipped periodic orbit of individual B (``cases/yokoyama2013_periodic.toml``
 its saved state: no trim at demo time) perturbed by ``theta_t + 0.05 rad`` at the start, flown
 ``DEMO_CONTROLLED_FLAPS`` flaps under the sampled-data LQR of Senda et al. 2012 §6
 (:mod:`papilio.control`, gains shipped beside the case), and the same start flown without
-control (:class:`ControlComparison`). The shipped orbit is a quasi-steady one (no vortex-lattice
-orbit has been trimmed), so this demo has no wake: the animation, flow plane and smoke wire of
-:class:`DemoExtras` are written for lattice cases only. Writes what ``papilio run``
+control (:class:`ControlComparison`). The shipped orbit is a quasi-steady one (the
+free-wake lattice orbit has not been found: docs/periodic.md), so this demo has no wake: the
+animation, flow plane and smoke wire of :class:`DemoExtras` are written for lattice cases
+only. Writes what ``papilio run``
 writes for the controlled flight plus ``DIR/open_loop/results.nc`` and
 ``DIR/with_without_control.png`` (Senda et al. 2012 Fig. 13: x, z, theta_t with and without
 control); the summary says how far theta_t stayed from the orbit at the sampling instants,
