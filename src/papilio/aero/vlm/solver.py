@@ -85,6 +85,7 @@ from papilio.aero.vlm.segments import (
 from papilio.aero.vlm.tree import (
     DEFAULT_TOLERANCE,
     SegmentTree,
+    TreeParameters,
     build_tree,
     estimated_speedup,
     parameters_for_tolerance,
@@ -264,6 +265,32 @@ class AddedMassOperator:
             response = np.linalg.solve(self.influence, normal_jacobian_c)
         return -normal_jacobian_f.T @ (self.weights[:, None] * response)
 
+
+
+def _add_tree_velocities(tree: SegmentTree, targets: Sequence[FloatArray],
+                         blocks: Sequence[FloatArray], parameters: TreeParameters) -> None:
+    """Add the tree's velocities at every target block to the matching output block.
+
+    One tree evaluation over all targets at once (its traversal is shared).
+
+    Parameters
+    ----------
+    tree
+        The older wake rows' segments.
+    targets
+        (3, n_k) target coordinates [m], inertial frame.
+    blocks
+        (3, n_k) velocities [m/s] to add to, in the order of ``targets``.
+    parameters
+        The tree's accuracy parameters.
+    """
+    all_targets = np.concatenate(targets, axis=1)
+    from_tree = np.zeros_like(all_targets)
+    tree_velocities(tree, all_targets, from_tree, parameters)
+    start = 0
+    for block in blocks:
+        block += from_tree[:, start : start + block.shape[1]]
+        start += block.shape[1]
 
 class VortexLatticeModel(AerodynamicModel):
     """Unsteady vortex-ring panel method for any number of rigid lifting surfaces.
@@ -1364,16 +1391,11 @@ class VortexLatticeModel(AerodynamicModel):
                 )
         if tree is not None:
             # the older wake rows, once for every target (their cores exceed every floor)
-            blocks = [*surface_induced, *([] if wake_induced is None else [wake_induced])]
-            all_targets = np.concatenate(
-                surface_targets + ([] if wake_targets is None else [wake_targets]), axis=1
+            _add_tree_velocities(
+                tree, surface_targets + ([] if wake_targets is None else [wake_targets]),
+                [*surface_induced, *([] if wake_induced is None else [wake_induced])],
+                self._tree_parameters,
             )
-            from_tree = np.zeros_like(all_targets)
-            tree_velocities(tree, all_targets, from_tree, self._tree_parameters)
-            start = 0
-            for block in blocks:
-                block += from_tree[:, start : start + block.shape[1]]
-                start += block.shape[1]
         induced = np.concatenate(surface_induced, axis=1)
         if wake_induced is not None:
             induced = np.concatenate([induced, wake_induced], axis=1)
@@ -1451,16 +1473,11 @@ class VortexLatticeModel(AerodynamicModel):
                     wake_targets, nodes, span, chord, wake_cores, wake_induced
                 )
         if tree is not None:
-            blocks = [*surface_induced, mirrored_induced, *([wake_induced] if free else [])]
-            all_targets = np.concatenate(
-                [*surface_targets, mirrored_targets, *([wake_targets] if free else [])], axis=1
+            _add_tree_velocities(
+                tree, [*surface_targets, mirrored_targets, *([wake_targets] if free else [])],
+                [*surface_induced, mirrored_induced, *([wake_induced] if free else [])],
+                self._tree_parameters,
             )
-            from_tree = np.zeros_like(all_targets)
-            tree_velocities(tree, all_targets, from_tree, self._tree_parameters)
-            start = 0
-            for block in blocks:
-                block += from_tree[:, start : start + block.shape[1]]
-                start += block.shape[1]
         mirror.reflect_soa_inplace(mirrored_induced)
         segment_velocity: list[tuple[FloatArray, FloatArray]] = [None] * self.n_surfaces  # type: ignore[list-item]
         start = 0
