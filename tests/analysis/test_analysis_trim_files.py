@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from case_texts import QUASI_STEADY_FREE_FLIGHT
 from papilio.analysis.orbit import PeriodicOrbit
 from papilio.analysis.periodic import body_state
 from papilio.analysis.trim import find_periodic_orbit
@@ -17,31 +18,11 @@ from papilio.io.case import load_case
 from papilio.outputs import generalized
 from papilio.simulate import Simulation
 
-CASE_TOML = """
-name = "qs_free"
-mode = "free_flight"
-[animal]
-preset = "parantica_sita_b"
-[flow]
-speed_m_s = 1.6
-[thorax]
-trajectory = "yokoyama2013_default"
-pitch_deg = 20.0
-[aerodynamics]
-model = "quasi_steady"
-n_span = 4
-[time]
-flaps = 2
-steps_per_flap = 40
-[free_flight]
-prescribed_flaps = 1
-"""
-
 
 @pytest.fixture(scope="module")
 def case_file(tmp_path_factory) -> Path:
     p = tmp_path_factory.mktemp("trim") / "qs_free.toml"
-    p.write_text(CASE_TOML)
+    p.write_text(QUASI_STEADY_FREE_FLIGHT)
     return p
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from case_texts import QUASI_STEADY_FREE_FLIGHT
 from papilio.analysis.orbit import PeriodicOrbit
 from papilio.analysis.trim import find_periodic_orbit
 from papilio.cli import main
@@ -15,33 +16,13 @@ from papilio.control.lqr import LqrGains
 from papilio.io.case import load_case
 from papilio.simulate import Simulation
 
-CASE_TOML = """
-name = "qs_free"
-mode = "free_flight"
-[animal]
-preset = "parantica_sita_b"
-[flow]
-speed_m_s = 1.6
-[thorax]
-trajectory = "yokoyama2013_default"
-pitch_deg = 20.0
-[aerodynamics]
-model = "quasi_steady"
-n_span = 4
-[time]
-flaps = 2
-steps_per_flap = 40
-[free_flight]
-prescribed_flaps = 1
-"""
-
 
 @pytest.fixture(scope="module")
 def orbit_dir(tmp_path_factory) -> Path:
     # one trim iteration: not periodic, but an orbit folder with a start state and a map
     d = tmp_path_factory.mktemp("control")
     src = d / "qs_free.toml"
-    src.write_text(CASE_TOML)
+    src.write_text(QUASI_STEADY_FREE_FLIGHT)
     res = find_periodic_orbit(load_case(src), ("beta.C0", "theta_a.C0"), max_iterations=1)
     PeriodicOrbit.from_trim(res).save(d / "orbit", source=src)
     return d / "orbit"
