@@ -14,9 +14,10 @@ This example does the same with the cheap quasi-steady aerodynamics (no wake mem
 multipliers are those of the memoryless model, not the panel method's) on a coarse step, so
 that it runs in seconds: ``find_periodic_orbit`` adjusts the mean flapping and abdomen angles
 (``beta.C0``, ``theta_a.C0``) and the start state, ``monodromy`` differentiates the period map
-by central differences, ``floquet_modes`` names the modes. The panel-method orbit is
-``papilio trim cases/yokoyama2013_free_flight.toml --out out/trim`` followed by
-``papilio stability out/trim --out out/stability`` (hours on two cores).
+by central differences, ``floquet_modes`` names the modes. The vortex-lattice orbit
+(lumped vortex, shipped as ``cases/yokoyama2013_periodic_no_wake.toml``, found by ``papilio
+trim`` in minutes; docs/periodic.md) and its multipliers are in
+:ref:`sphx_glr_auto_examples_plot_lumped_vortex_orbit.py`.
 
 Within the iterations allowed here the search ends on an *almost* periodic flight (Senda et
 al. 2012 report the same of theirs): the printed error ``(x(T) - x(0)) / scales`` is in units
