@@ -10,6 +10,23 @@ threads and one BLAS/OpenMP thread, or the workers' threads oversubscribe the co
 :func:`worker_environment` gives the environment for workers started fresh (Numba reads
 ``NUMBA_NUM_THREADS`` at import); :func:`limit_threads` applies the same limits inside a
 process that has already imported Numba (e.g. a pool initializer).
+
+Idle OpenMP threads sleep: Numba's parallel kernels run on the OpenMP pool of GNU libgomp (its
+``omp`` threading layer, where no TBB is installed). With ``OMP_WAIT_POLICY`` unset, libgomp's
+workers spin on their cores after each parallel region, waiting for the next. A vortex-lattice
+step runs its kernels between stretches of Python (kinematics, coupling, loads) about as long
+as the kernels at the case mesh, so the workers spin through most of the serial part, and on a
+machine whose cores are shared with other processes a parallel kernel then waits for a
+worker that the scheduler has set aside. Measured on the 2-core project machine at load 5-6
+(``benchmarks/butterfly_flap.py --mesh 4x8``, two Numba threads, one process each): 10.2 s
+per flap (6.3 s CPU) spinning, 3.2 s (2.1 s CPU) sleeping; one call of the lattice kernel on
+64 targets took 30-2 700 us spinning, 17-37 us sleeping (docs/performance.md). So
+``import papilio`` sets ``OMP_WAIT_POLICY=PASSIVE`` (:func:`sleep_idle_openmp_threads`) unless
+the user has set it (``ACTIVE`` restores the spinning). libgomp reads the variable once, when
+it is loaded, and Pinocchio loads it when papilio imports its dynamics: the setting works only
+if papilio is imported before anything that loads libgomp (set the variable in the
+environment otherwise). It stays set, so processes started from this one sleep too; it does
+not change any result (the same threads compute the same numbers).
 """
 
 from __future__ import annotations
@@ -18,6 +35,20 @@ import os
 
 #: Environment variables of the BLAS/OpenMP thread pools.
 _BLAS_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def sleep_idle_openmp_threads() -> bool:
+    """Set ``OMP_WAIT_POLICY=PASSIVE`` unless it is set (see the module docstring).
+
+    Returns
+    -------
+    bool
+        True where this call set it, False where the user's setting was kept.
+    """
+    if "OMP_WAIT_POLICY" in os.environ:
+        return False
+    os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
+    return True
 
 
 def threads_per_worker(n_workers: int, cores: int | None = None) -> int:
