@@ -257,7 +257,7 @@ SUMMARY_KEYS: dict[str, tuple[str, str, str]] = {
                               "aerodynamics.intersections): one message each (list, usually "
                               "empty)"),
     "results": ("", "", "path of results.nc"),
-    "results_engine": ("", "", "netCDF engine that wrote it (h5netcdf: netCDF4/HDF5)"),
+    "results_engine": ("", "", "netCDF engine that wrote it (netcdf4: netCDF4/HDF5 format)"),
     "checkpoints": ("", "checkpointed", "checkpoints written"),
     "checkpoint_mean_s": ("s", "checkpointed", "mean wall-clock time of one checkpoint"),
     "vtk_frames": ("", "vlm", "VTK frames written (output.vtk_every_steps)"),
@@ -346,7 +346,7 @@ RUN_FOLDER: dict[str, tuple[str, str]] = {
 }
 
 
-#: Files written before h5py was a dependency (netCDF3 via scipy) stored the global attribute
+#: Files written by early versions in netCDF3 (through scipy) stored the global attribute
 #: ``mode`` under this name (scipy's writer keeps its own ``mode`` there); read back as ``mode``.
 _SCIPY_MODE_ATTR = "mode_"
 

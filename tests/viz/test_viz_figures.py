@@ -17,6 +17,7 @@ from papilio.analysis.flowfield import TracerLine, UniformGrid, compute_flow_fie
 from papilio.cli import main
 from papilio.dynamics.frames import LAB_FROM_INERTIAL, rot_x
 from papilio.io.vtk import VtkSeriesWriter
+from papilio.simulate.results import NETCDF_ENGINE
 from papilio.viz import figures
 from papilio.viz.scene import snapshot_from_model
 
@@ -48,15 +49,8 @@ def flapped_model(steps: int = 4) -> VortexLatticeModel:
 
 
 def write_results(ds: xr.Dataset, path: Path) -> None:
-    """As papilio.simulate writes results.nc: netCDF4 through h5netcdf where h5py exists,
-    otherwise netCDF3 (scipy), whose writer cannot hold a global attribute named ``mode`` (it
-    clobbers scipy's own ``mode``): simulate then stores it as ``mode_``."""
-    try:
-        ds.to_netcdf(path, engine="h5netcdf")
-    except (ImportError, ValueError):
-        ds = ds.copy()
-        ds.attrs["mode_"] = ds.attrs.pop("mode")
-        ds.to_netcdf(path, engine="scipy")
+    """As papilio.simulate writes results.nc (netCDF4/HDF5)."""
+    ds.to_netcdf(path, engine=NETCDF_ENGINE)
 
 
 @pytest.mark.parametrize(

@@ -196,12 +196,14 @@ def _attr(value: Any) -> Any:
     return value
 
 
-#: The netCDF engine of ``results.nc``: netCDF4/HDF5 through h5netcdf and h5py.
-NETCDF_ENGINE = "h5netcdf"
+#: The netCDF engine of ``results.nc``: netCDF4/HDF5 through the netCDF-C library's Python
+#: binding (netCDF4; its wheels carry the library). h5netcdf wrote the same format at about
+#: 0.2 s per results file, 85% of a quick sweep point; netCDF4 writes it in 0.03 s.
+NETCDF_ENGINE = "netcdf4"
 
 
 def write_dataset(dataset: xr.Dataset, path: str) -> str:
-    """Write ``dataset`` to ``path`` (netCDF4 via h5netcdf) through a temporary file.
+    """Write ``dataset`` to ``path`` (netCDF4/HDF5) through a temporary file.
 
     The file appears only complete: it is written next to ``path`` and renamed over it.
 
