@@ -202,6 +202,8 @@ def _plate_model(precision: str) -> tuple[NavierStokesModel, SurfaceKinematics]:
     return m, SurfaceKinematics(np.zeros(3), np.eye(3))
 
 
+# CI's slow step: two more Navier-Stokes programs to compile (float32 is for GPUs)
+@pytest.mark.slow
 def test_float32_loads_within_half_percent_of_float64():
     out = {}
     for prec in ("float64", "float32"):

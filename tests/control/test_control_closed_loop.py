@@ -121,6 +121,9 @@ def test_mass_experiment_path_reproduces_the_orbit_at_factor_one(shipped) -> Non
     assert abs(heavier[2] - nominal[2]) > 5e-3  # the abdomen's mass does act
 
 
+# CI's slow step: its own design (two samples a period) and a 10-flap flight, the option
+# that the once-a-period tests above do not exercise
+@pytest.mark.slow
 def test_twice_per_period_design_and_flight(tmp_path: Path) -> None:
     # sampling at t_k = k T / 2 (abdomen inputs): B1 = B - A1 B0 of the design against
     # flights that change theta_a.C0 at T/2 only, the closed-loop multipliers inside the unit

@@ -71,6 +71,9 @@ def _numbers(ds: xr.Dataset) -> dict[str, np.ndarray]:
             if ds[k].dtype.kind == "f" and k != "point_wall_s"}
 
 
+# CI's slow step: starting a LocalCluster and its two worker processes (each importing the
+# simulation) is most of this test and a third of this file's time
+@pytest.mark.slow
 def test_two_worker_cluster_equals_serial(tmp_path: Path) -> None:
     """Same points on a 2-process LocalCluster and in this process: bit-identical numbers."""
     study = load_study(_study(tmp_path / "s", values="[25.0]"))
