@@ -11,7 +11,6 @@ import pytest
 from papilio.aero.interface import AerodynamicModel, SurfaceKinematics, SurfaceLoads
 from papilio.errors import ConfigError, DivergenceError
 from papilio.mechanism.flyer import (
-    FORCE_BOUND_WEIGHTS,
     FlyerConfig,
     config_from_dict,
     flyer_kinematics,
@@ -19,6 +18,7 @@ from papilio.mechanism.flyer import (
     wing_surfaces,
 )
 from papilio.simulate.aero_setup import make_aero_model
+from papilio.simulate.loop import FORCE_BOUND_WEIGHTS
 
 
 def test_angular_velocity_matches_rotation_history() -> None:

@@ -218,3 +218,32 @@ def test_generalized_coordinate_names_are_the_dynamics() -> None:
     assert GENERALIZED_COORDINATES == tuple(COORDINATE_NAMES)
     assert all(n.startswith(("x_", "y_", "z_")) for n in COORDINATE_NAMES[:N_TRANSLATIONS])
     assert all(n.startswith("phi_") for n in COORDINATE_NAMES[N_TRANSLATIONS:])
+
+
+def test_aerodynamic_blow_up_stops_the_run_and_keeps_its_results(tmp_path: Path, capsys,
+                                                                 monkeypatch, no_figures) -> None:
+    """A model whose loads blow up (here the quasi-steady loads scaled by 1e6 from the second
+    flap: a force of ~1e3 N on a 3e-3 N butterfly) stops at the first such step, one line
+    naming the bound (1000 weights), exit 2, results up to there on disk."""
+    from dataclasses import replace as dc_replace
+
+    from papilio.aero.quasi_steady import QuasiSteadyModel
+    from papilio.simulate.loop import FORCE_BOUND_WEIGHTS
+
+    original = QuasiSteadyModel._loads
+    period = case_from_mapping(_mapping(1)).period
+
+    def blowing_up(self, time, kinematics):
+        loads = original(self, time, kinematics)
+        if time < period:
+            return loads
+        return [dc_replace(ld, force=1e6 * ld.force) for ld in loads]
+
+    monkeypatch.setattr(QuasiSteadyModel, "_loads", blowing_up)
+    out = tmp_path / "out"
+    assert main(["run", str(_file(tmp_path)), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"{FORCE_BOUND_WEIGHTS:g} x the weight" in err[0], err
+    ds = open_results(str(out / "results.nc"))
+    assert ds.attrs["diverged_at_s"] >= period
+    assert 12 <= ds.sizes["time"] < 25  # the first flap kept, the second not finished

@@ -59,9 +59,10 @@ Outputs
 Divergence bound
     A run stops with :class:`~papilio.errors.DivergenceError` naming the time and the cycle as
     soon as the aerodynamic force on either wing is non-finite or larger in magnitude than
-    ``FORCE_BOUND_WEIGHTS`` (1000) times the prototype's weight (about 202 N, four orders
-    of magnitude above the expected ~0.1-1 N): a panel-method wake blow-up, not physics. It is
-    the step loop's check (:attr:`papilio.simulate.loop.DivergenceLimits.max_surface_force`).
+    :data:`papilio.simulate.loop.FORCE_BOUND_WEIGHTS` (1000) times the prototype's weight
+    (about 202 N, four orders of magnitude above the expected ~0.1-1 N): a panel-method wake
+    blow-up, not physics. It is the step loop's check, as for the butterflies
+    (:attr:`papilio.simulate.loop.DivergenceLimits.max_surface_force`).
 Simulation
     The flyer runs on the butterfly's machinery: :class:`papilio.simulate.flyer_system.
     FlyerSystem` (the body's six coordinates and the flap angle) on
@@ -123,8 +124,6 @@ ELEMENTS: tuple[str, ...] = ("strips", "centroid")
 #: numbers (docs/aerodynamics.md, "Li et al. 2025's robotic flyer"; test
 #: tests/mechanism/test_flyer_leading_edge.py).
 FLYER_LEADING_EDGE = "attached"
-#: Largest credible aerodynamic force on one wing, in prototype weights (see the module notes).
-FORCE_BOUND_WEIGHTS = 1000.0
 #: The model's surfaces as bodies of :class:`~papilio.simulate.flyer_system.FlyerSystem`.
 WING_BODIES: tuple[str, str] = ("wing_right", "wing_left")
 
@@ -799,16 +798,14 @@ def flyer_limits() -> DivergenceLimits:
     Returns
     -------
     DivergenceLimits
-        The force bound per wing (:data:`FORCE_BOUND_WEIGHTS` weights), no bound on the path.
+        The force bound per wing (:data:`~papilio.simulate.loop.FORCE_BOUND_WEIGHTS`
+        weights), no bound on the path.
     """
-    from papilio.simulate.loop import DivergenceLimits
+    from papilio.simulate.loop import DivergenceLimits, weight_force_bound
 
-    weight = FLYER_MASS_KG * GRAVITY
-    return DivergenceLimits(
-        max_displacement=math.inf, max_attitude=math.inf,
-        max_surface_force=FORCE_BOUND_WEIGHTS * weight,
-        max_surface_force_note=f"{FORCE_BOUND_WEIGHTS:g} x the weight",
-    )
+    bound, note = weight_force_bound(FLYER_MASS_KG * GRAVITY)
+    return DivergenceLimits(max_displacement=math.inf, max_attitude=math.inf,
+                            max_surface_force=bound, max_surface_force_note=note)
 
 
 def flyer_loop(
@@ -931,8 +928,8 @@ def simulate_flyer(cfg: FlyerConfig | None = None) -> FlyerResult:
         For an invalid case.
     DivergenceError
         If the model returns, for either wing, a non-finite force or one larger in magnitude
-        than ``FORCE_BOUND_WEIGHTS`` (1000) prototype weights (about 202 N); the message
-        names the time [s], the wing and the force.
+        than :data:`~papilio.simulate.loop.FORCE_BOUND_WEIGHTS` (1000) prototype weights
+        (about 202 N); the message names the time [s], the wing and the force.
     """
     cfg = (cfg or FlyerConfig()).validate()
     n = cfg.run.steps_per_cycle

@@ -72,6 +72,34 @@ Hook = Callable[["StepLoop"], None]
 INTEGRATORS: tuple[str, ...] = ("ab2", "heun", "rk4")
 
 
+#: Largest credible aerodynamic force on one lifting surface, in weights of the animal or flyer
+#: it belongs to: flapping loads are of the order of the weight (a few times it at the peaks),
+#: so a force three orders above it is a blow-up of the aerodynamics model (a free wake or a
+#: shed leading-edge sheet rolling into itself), not physics. A run stops there with the
+#: results so far instead of finishing with loads of kilonewtons (it did, with exit code 0,
+#: for a butterfly whose shed sheets diverged).
+FORCE_BOUND_WEIGHTS = 1000.0
+
+
+def weight_force_bound(weight: float) -> tuple[float, str]:
+    """The force bound of :class:`DivergenceLimits` for a body of weight ``weight`` [N].
+
+    Parameters
+    ----------
+    weight
+        Weight [N] (mass times the case's gravity).
+
+    Returns
+    -------
+    tuple of (float, str)
+        :data:`FORCE_BOUND_WEIGHTS` times ``weight`` [N] (no bound, ``inf``, for a weightless
+        case), and the note the divergence message names.
+    """
+    if not weight > 0.0:
+        return math.inf, ""
+    return FORCE_BOUND_WEIGHTS * weight, f"{FORCE_BOUND_WEIGHTS:g} x the weight"
+
+
 @dataclass(frozen=True)
 class DivergenceLimits:
     """When a run is declared diverged (:class:`papilio.errors.DivergenceError`).
@@ -85,7 +113,8 @@ class DivergenceLimits:
     max_surface_force
         Largest credible aerodynamic force [N] on one lifting surface (default: no bound);
         a larger or non-finite force is a blow-up of the aerodynamics model (e.g. a free
-        wake), not physics. The robotic flyer bounds it at 1000 times its weight.
+        wake), not physics. The butterfly runs and the robotic flyer bound it at
+        :data:`FORCE_BOUND_WEIGHTS` times their weight (:func:`weight_force_bound`).
     max_surface_force_note
         What the bound is, named in the message (e.g. ``"1000 x the weight"``).
     """

@@ -70,7 +70,7 @@ from papilio.simulate.intersection import (
     scan_intersections,
 )
 from papilio.simulate.limits import check_run
-from papilio.simulate.loop import DivergenceLimits, StepLoop
+from papilio.simulate.loop import DivergenceLimits, StepLoop, weight_force_bound
 from papilio.simulate.motion import PrescribedMotion
 from papilio.simulate.results import build_dataset
 from papilio.simulate.roughness import roughness_summary
@@ -188,8 +188,9 @@ class Simulation:
             motion = self.motion
             extra.append(TrackingSpringDamper(FEATHERING_COORDINATES, k, c,
                                               lambda t: motion.evaluate(t)[:2]))
+        bound, note = weight_force_bound(case.butterfly.total_mass * case.flow.gravity)
         limits = DivergenceLimits(case.free_flight.max_displacement,
-                                  case.free_flight.max_attitude)
+                                  case.free_flight.max_attitude, bound, note)
         added = None
         if (a.model == "vlm" and a.added_mass_stabilization
                 and self.free):
