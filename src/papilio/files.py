@@ -128,6 +128,32 @@ def remove_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
     return removed
 
 
+def refuse_file_as_folder(path: str | os.PathLike[str], option: str = "--out") -> Path:
+    """Refuse an output folder that is an existing file (checked before anything is computed).
+
+    Parameters
+    ----------
+    path
+        The folder as the user gave it.
+    option
+        The command-line option it came from, for the message.
+
+    Returns
+    -------
+    Path
+        ``path`` (it does not exist, or is a folder).
+
+    Raises
+    ------
+    papilio.errors.ConfigError
+        ``path`` exists and is not a folder.
+    """
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise ConfigError(f"{option} = {str(path)!r}: exists and is not a folder")
+    return folder
+
+
 def output_folder(text: str, option: str = "--out") -> Path:
     """Check a user's output folder and create it; one-line errors naming the option.
 
@@ -157,9 +183,7 @@ def output_folder(text: str, option: str = "--out") -> Path:
                           "into the current folder)")
     if "\x00" in text:
         raise ConfigError(f"{option} = {text!r}: a folder name cannot contain a NUL character")
-    path = Path(text)
-    if path.exists() and not path.is_dir():
-        raise ConfigError(f"{option} = {text!r}: exists and is not a folder")
+    path = refuse_file_as_folder(text, option)
     for parent in path.parents:
         if parent.exists():
             if not parent.is_dir():

@@ -31,13 +31,13 @@ import argparse
 import json
 import sys
 import time as _time
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from papilio.commands.options import add_dask_options, add_subcommand
 from papilio.errors import ConfigError
+from papilio.files import refuse_file_as_folder
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -137,9 +137,7 @@ def main(args: argparse.Namespace) -> int:
             raise ConfigError(f"{flag} = {value!r}: must be > 0")
     if args.periods < 2:
         raise ConfigError(f"--periods = {args.periods!r}: must be >= 2")
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out = {str(out)!r}: exists and is not a folder")
+    out = refuse_file_as_folder(args.out)
     orbit = PeriodicOrbit.load(args.orbit)
     pmap = orbit.period_map()
     x0, p0 = orbit.x0, pmap.p0

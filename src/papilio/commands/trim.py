@@ -39,6 +39,7 @@ from typing import Any
 
 from papilio.commands.options import add_dask_options, add_subcommand
 from papilio.errors import ConfigError
+from papilio.files import refuse_file_as_folder
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -124,9 +125,7 @@ def main(args: argparse.Namespace) -> int:
                              args.wake_updates is None or args.wake_updates >= 0)):
         if not ok:
             raise ConfigError(f"{flag} = {value!r}: out of range")
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out = {str(out)!r}: exists and is not a folder")
+    out = refuse_file_as_folder(args.out)
     start = _time.perf_counter()
 
     def line(it: int, rn: float, J: float, e: float, stage: str) -> None:

@@ -25,7 +25,7 @@ import numpy as np
 import xarray as xr
 
 from papilio.errors import ConfigError
-from papilio.files import atomic_write_text
+from papilio.files import atomic_write_text, refuse_file_as_folder
 from papilio.studies.outcome import PointOutcome
 from papilio.studies.spec import Point, Study, units_of
 
@@ -84,8 +84,7 @@ def prepare(study: Study, out: Path, resume: bool) -> None:
         study, with ``resume``.
     """
     meta = out / STUDY_JSON
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {str(out)!r}: exists and is not a folder")
+    refuse_file_as_folder(out)
     if resume:
         if not meta.exists():
             if out.exists() and any(out.iterdir()):
