@@ -29,6 +29,7 @@ ONE_PLACE = [
     (r"2\.0\*h1\+h2", "numerics.py"),
     (r"mkstemp|os\.replace\(", "files.py"),
     (r"\[:-1,:-1\]\+\w+\[:-1,1:\]", "geometry.py"),
+    (r"\.savefig\(", "canvas.py"),  # every PNG through papilio.viz.canvas.save_png
 ]
 
 

@@ -885,9 +885,6 @@ def plot_step_responses(study: dict[str, Any], path: str | Path, n_per: int) -> 
         ax.set_ylabel(f"{name} change [deg]")
         ax.grid(True, alpha=0.3)
     axs[0].legend(fontsize=7)
-    from papilio.files import atomic_output
+    from papilio.viz.canvas import save_png  # matplotlib only when a figure is drawn
 
-    out = Path(path)
-    with atomic_output(out) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    return out
+    return save_png(fig, path, dpi=120)

@@ -18,8 +18,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from papilio.files import atomic_output
 from papilio.outputs import generalized
+from papilio.viz.canvas import save_png
 
 
 def plot_with_and_without_control(closed: Any, open_loop: Any, path: str | os.PathLike[str],
@@ -83,7 +83,4 @@ def plot_with_and_without_control(closed: Any, open_loop: Any, path: str | os.Pa
     axs[2].set_xlabel("t [s] (from the start of the free flight)")
     if title:
         fig.suptitle(title, fontsize=10)
-    out = Path(path)
-    with atomic_output(out) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    return out
+    return save_png(fig, path, dpi=120)
