@@ -10,7 +10,8 @@
 - ``docs/cases.md`` and ``docs/outputs.md``: regenerated from the code by
   :mod:`papilio.docs_gen` (committed; ``tests/test_docs_generated.py`` checks them).
 - In the full gallery build (``PAPILIO_GALLERY_FULL=1``), the figures of the slow examples are
-  copied to ``docs/_static/gallery/`` at the end, so that the default build can show them.
+  copied to ``docs/_static/gallery/`` once the gallery has run, so that the default build can
+  show them.
 """
 
 from __future__ import annotations
@@ -156,17 +157,21 @@ def generate(app: Any) -> None:
     write_if_changed(DOCS / "_generated" / "reference_toc.md", reference_toc())
 
 
-def keep_slow_figures(app: Any, exception: Exception | None) -> None:
-    """``build-finished``: in the full gallery build, keep the slow examples' figures.
+def keep_slow_figures(app: Any) -> None:
+    """``builder-inited``, after sphinx-gallery ran the examples: in the full gallery build,
+    keep the slow examples' figures.
+
+    Copied before the pages are read, so that a new slow example's first full build finds
+    the figure its ``only:: not gallery_full`` block names (Sphinx checks that image in
+    either build). An example that fails stops the build before this (the gallery's
+    ``abort_on_example_error``), so only figures of scripts that ran to the end are kept.
 
     Parameters
     ----------
     app
         The Sphinx application.
-    exception
-        The build's exception, if any (nothing is copied then).
     """
-    if exception is not None or not app.config.papilio_gallery_full:
+    if not app.config.papilio_gallery_full:
         return
     images = DOCS / "auto_examples" / "images"
     target = DOCS / "_static" / "gallery"
@@ -190,5 +195,6 @@ def setup(app: Any) -> dict[str, Any]:
     """
     app.add_config_value("papilio_gallery_full", False, "env")
     app.connect("builder-inited", generate)
-    app.connect("build-finished", keep_slow_figures)
+    # sphinx-gallery runs the examples in its own builder-inited handler (priority 500)
+    app.connect("builder-inited", keep_slow_figures, priority=900)
     return {"parallel_read_safe": True, "version": "1"}
