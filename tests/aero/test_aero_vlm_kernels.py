@@ -1,8 +1,10 @@
 """Biot-Savart kernels against closed forms and against each other."""
 
 import numpy as np
+from numba import njit
 
 from papilio.aero.vlm.kernels import (
+    _seeded_sqrt,
     lattice_velocities,
     lattice_velocities_mixed,
     ring_normal_influence,
@@ -56,6 +58,26 @@ def test_core_bounds_velocity_and_vanishes_on_the_line() -> None:
     assert np.all(np.isfinite(out))
     assert np.abs(out).max() < 1.0 / (4 * np.pi * 0.01)  # bounded by Gamma / (4 pi rc)
     np.testing.assert_allclose(out[:, 1], 0.0, atol=1e-12)
+
+
+@njit(fastmath=True, cache=False)  # as the kernel compiles it (FMA contraction)
+def _seeded_sqrt_of(x: np.ndarray) -> np.ndarray:
+    out = np.empty_like(x)
+    for i in range(x.size):
+        out[i] = _seeded_sqrt(x[i])
+    return out
+
+
+def test_seeded_square_root_is_the_float64_square_root_to_one_ulp() -> None:
+    # the lattice kernel's node distances (kernels._seeded_sqrt): float32 seed + two Newton
+    # steps; squared distances in m^2 from 1e-36 (1e-18 m) to 1e36
+    x = 10.0 ** np.random.default_rng(11).uniform(-36.0, 36.0, 200_000)
+    x = np.concatenate([[0.0, 1e-40, 1.0, 2.0, 3.0], x])
+    got = _seeded_sqrt_of(x)
+    exact = np.sqrt(x)
+    assert got[0] == 0.0
+    np.testing.assert_array_less(np.abs(got[1:] - exact[1:]), 1.01 * np.spacing(exact[1:]))
+    assert np.mean(got == exact) > 0.999  # nearly always the correctly rounded root
 
 
 def test_lattice_kernel_equals_segment_by_segment_sum() -> None:

@@ -220,6 +220,28 @@ def segment_from_endpoints(
     )
 
 
+@njit(fastmath=True, cache=True, nogil=True, inline="always", error_model="numpy")
+def _seeded_sqrt(x: float) -> float:
+    """sqrt(x) for float64 ``x >= 0``, from a float32 square root refined by two Newton steps.
+
+    Why: the lattice kernel takes one square root per target and node, and float64 square
+    roots are slow on the vector units (on the project machine they are a fifth of the
+    kernel's time: the node loop took 6.1-7.8 ms with them, 2.9-3.0 ms without, of 17-20 ms).
+    A float32 square root and a float32 reciprocal cost about half as much per lane; two
+    Newton steps ``n <- n + (x - n^2) * (0.5 / s)`` with that reciprocal bring the 24-bit
+    seed to the float64 result: measured over 2e6 values log-uniform in 1e-36 .. 1e36, all
+    within 1 ulp of ``np.sqrt`` and 99.99995% equal to it
+    (``tests/aero/test_aero_vlm_kernels.py``); 0 gives 0 (the guard 1e-30 keeps the
+    reciprocal finite). Below float32's range (x < 1e-45, distances under 3e-23 m) the result
+    is not the square root, which no lattice in metres meets.
+    """
+    s32 = np.sqrt(np.float32(x))
+    h = np.float64(np.float32(0.5) / (s32 + np.float32(1e-30)))
+    n = np.float64(s32)
+    n = n + (x - n * n) * h
+    return n + (x - n * n) * h
+
+
 def _lattice_kernel(work: type, chunk: int, tiny: float, row_sums: bool, doc: str):  # noqa: ANN202
     """Compile the lattice kernel for one working precision (one source, two kernels).
 
@@ -246,9 +268,12 @@ def _lattice_kernel(work: type, chunk: int, tiny: float, row_sums: bool, doc: st
     Notes
     -----
     Numba caches a closure on disk like a module-level function, its key including the values
-    it closes over (here a type, numbers and a flag, the same in every process).
+    it closes over (here a type, numbers and flags, the same in every process).
     """
     guard = work(tiny)
+    # the float64 kernel's node distances by _seeded_sqrt; the mixed kernel's are stored in
+    # float32, where the float64 square root it always had is kept
+    seeded = work is np.float64
 
     def kernel(targets, nodes, span_strengths, chord_strengths, row_core_radius_sq,  # noqa: ANN001
                out) -> None:  # noqa: ANN001
@@ -288,7 +313,10 @@ def _lattice_kernel(work: type, chunk: int, tiny: float, row_sums: bool, doc: st
                         cur[0, j, k] = rx
                         cur[1, j, k] = ry
                         cur[2, j, k] = rz
-                        cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz)
+                        if seeded:  # float64 kernel (see _seeded_sqrt)
+                            cur[3, j, k] = _seeded_sqrt(rx * rx + ry * ry + rz * rz)
+                        else:
+                            cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz)
                 core_sq = work(row_core_radius_sq[i])
                 for j in range(n_cols - 1):  # spanwise segments of row i: (i, j) -> (i, j + 1)
                     _accumulate_segment(cur[:, j], cur[:, j + 1], work(span_strengths[i, j]),
@@ -340,7 +368,8 @@ _LATTICE_DOC = """Add the velocity induced by a vortex-ring lattice, evaluated a
     the ``R x (C + 1)`` chordwise segments (i, j) -> (i + 1, j), each with the net strength of
     the rings on its two sides. Target-to-node distances are computed once per node and shared
     by the segments that meet there (a quarter of the square roots of a segment-by-segment
-    evaluation). All float64 (compiled by :func:`_lattice_kernel`).
+    evaluation), each square root by :func:`_seeded_sqrt` (within 1 ulp of the float64 square
+    root). All float64 (compiled by :func:`_lattice_kernel`).
     """ + _LATTICE_PARAMETERS
 
 lattice_velocities = _lattice_kernel(np.float64, _CHUNK, _TINY, False, _LATTICE_DOC)
