@@ -265,17 +265,25 @@ def test_spheroid_mean_curvature_and_retraction():
 SPHERE_CD_RE100 = 1.087
 
 
-def _sphere_drag(cells_per_d: int, box: tuple[float, float, float], t_end: float) -> float:
+#: C_D of a fixed sphere at Re = 50 from Clift, Grace & Weber's standard drag correlation
+#: (1978, Table 5.2, 20 < Re <= 260): 24 / Re (1 + 0.1935 Re^0.6305) = 1.574. A flow the
+#: retraction was not calibrated on (thicker boundary layer, longer wake).
+SPHERE_CD_RE50 = 24.0 / 50.0 * (1.0 + 0.1935 * 50.0 ** 0.6305)
+
+
+def _sphere_drag(cells_per_d: int, box: tuple[float, float, float], t_end: float,
+                 reynolds: float = 100.0, mdf_iterations: int = 3) -> float:
     """C_D at ``t_end`` D/U of an impulsively started flow past a fixed sphere (D = 1,
-    U = 1, nu = 0.01), box ``(upstream, downstream, lateral)`` diameters, centre at 0, the
-    closed body retracted by the default RETRACTION_CELLS, three forcing iterations."""
+    U = 1, nu = 1 / ``reynolds``), box ``(upstream, downstream, lateral)`` diameters, centre at
+    0, the closed body retracted by the default RETRACTION_CELLS, ``mdf_iterations`` forcing
+    iterations (the calibration's three unless given)."""
     h = 1.0 / cells_per_d
     up, down, lat = box
     n_lat = round(lat / h)
     g = Grid((-up, -lat / 2, -lat / 2), (up + down, lat, lat),
              (round((up + down) / h) + 1, n_lat, n_lat))
-    m = NavierStokesModel([spheroid((0.5, 0.5, 0.5), 0.8 * h)], g, 1.0, 0.01, (1.0, 0, 0),
-                          cfl=0.4, mdf_iterations=3)
+    m = NavierStokesModel([spheroid((0.5, 0.5, 0.5), 0.8 * h)], g, 1.0, 1.0 / reynolds,
+                          (1.0, 0, 0), cfl=0.4, mdf_iterations=mdf_iterations)
     k = SurfaceKinematics(np.zeros(3), np.eye(3))
     m.start(0.0, [k])
     n = round(t_end / 0.5)
@@ -296,6 +304,18 @@ def test_sphere_drag_at_reynolds_100():
     itself is checked independently there (control-volume momentum balance, 0.03%)."""
     cd = _sphere_drag(8, (3.0, 5.0, 4.0), 12.0)  # measured 1.098 (docs table)
     assert abs(cd - SPHERE_CD_RE100) / SPHERE_CD_RE100 < 0.05, cd
+
+
+@pytest.mark.slow
+def test_sphere_drag_at_reynolds_50_checks_the_calibration_on_another_flow():
+    """The calibration's independent check: Re = 50, a flow the retraction was not tuned on
+    (a boundary layer 1.4 times thicker, a longer wake), with the calibration's forcing (three
+    iterations), D / h = 8, box 3 D + 5 D long and 6 D x 6 D across (65 x 48 x 48 nodes; the
+    4 D box adds 4.6% of blockage at this Reynolds number), t = 12 D/U: within 5% of Clift et
+    al.'s 1.574. Measured 1.603 (+1.8%). The model's default single forcing gives 1.495 (-5.0%)
+    here: docs/navier_stokes.md, "The calibration on other flows and the default forcing"."""
+    cd = _sphere_drag(8, (3.0, 5.0, 6.0), 12.0, reynolds=50.0, mdf_iterations=3)
+    assert abs(cd - SPHERE_CD_RE50) / SPHERE_CD_RE50 < 0.05, cd
 
 
 @pytest.mark.slow
