@@ -39,7 +39,7 @@ $(DOCS_STAMP): $(STAMP) pyproject.toml
 docs: $(DOCS_STAMP)
 	$(SPHINX)
 
-# every example runs (tens of minutes); the slow ones' figures are kept in docs/_static/gallery/.
+# every example runs (about ten minutes on a shared 2-core machine); the slow ones' figures are kept in docs/_static/gallery/
 docs-full: $(DOCS_STAMP)
 	PAPILIO_GALLERY_FULL=1 $(SPHINX)
 
