@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike
 
 from papilio.errors import ConfigError
 from papilio.kinematics.fourier import YOKOYAMA2013_ORDERS, FourierJointKinematics, FourierSeries
-from papilio.kinematics.joint_angles import FloatArray, JointAngles, symmetric_to_joint_angles
+from papilio.kinematics.joint_angles import FloatArray, SymmetricJointAngles
 from papilio.morphology import _validate as v
 
 
@@ -123,7 +123,7 @@ class BodyRotationLaw:
 
 
 @dataclass(frozen=True)
-class FeiYangKinematics:
+class FeiYangKinematics(SymmetricJointAngles):
     """Fei & Yang 2016's flapping and body rotation at one frequency.
 
     Attributes
@@ -239,21 +239,6 @@ class FeiYangKinematics:
         qd = np.stack([-ad, z, z, z], axis=-1)
         qdd = np.stack([-add, z, z, z], axis=-1)
         return q, qd, qdd
-
-    def joint_angles(self, t: ArrayLike) -> JointAngles:
-        """The nine joint Euler angles, rates and accelerations at times ``t`` [s].
-
-        Parameters
-        ----------
-        t : array_like
-            Times [s].
-
-        Returns
-        -------
-        JointAngles
-            Angles [rad], rates [rad/s], accelerations [rad/s^2].
-        """
-        return symmetric_to_joint_angles(*self.symmetric_angles(t))
 
     def body_pitch(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Prescribed thoracic pitch ``theta_t = beta_b(t)`` [rad] with its derivatives.

@@ -34,8 +34,7 @@ from papilio.errors import ConfigError
 from papilio.kinematics.joint_angles import (
     SYMMETRIC_ANGLE_NAMES,
     FloatArray,
-    JointAngles,
-    symmetric_to_joint_angles,
+    SymmetricJointAngles,
 )
 from papilio.morphology import _validate as v
 
@@ -208,7 +207,7 @@ def _series_from_table(table: Mapping[str, Any], path: str) -> FourierSeries:
 
 
 @dataclass(frozen=True)
-class FourierJointKinematics:
+class FourierJointKinematics(SymmetricJointAngles):
     """The four symmetric joint angles as Fourier series with a common period.
 
     Attributes
@@ -384,21 +383,6 @@ class FourierJointKinematics:
         """
         parts = [self.series(n).evaluate(t, self.frequency) for n in SYMMETRIC_ANGLE_NAMES]
         return tuple(np.stack([p[k] for p in parts], axis=-1) for k in range(3))  # type: ignore[return-value]
-
-    def joint_angles(self, t: ArrayLike) -> JointAngles:
-        """The nine joint Euler angles, rates and accelerations at times ``t`` [s].
-
-        Parameters
-        ----------
-        t : array_like
-            Times [s].
-
-        Returns
-        -------
-        JointAngles
-            Angles [rad], rates [rad/s], accelerations [rad/s^2].
-        """
-        return symmetric_to_joint_angles(*self.symmetric_angles(t))
 
     # ------------------------------------------------------------------ parameter vector
     def parameter_names(self, include_period: bool = False) -> list[str]:

@@ -143,6 +143,35 @@ def joint_to_symmetric_angles(phi: ArrayLike) -> FloatArray:
     return np.stack([p[..., 3] - math.pi, -p[..., 2], -p[..., 4], -p[..., 5]], axis=-1)
 
 
+class SymmetricJointAngles:
+    """Base of the joint trajectories: :meth:`joint_angles` from the subclass's symmetric angles.
+
+    The butterfly flaps symmetrically, so every trajectory prescribes the four symmetric angles
+    ``(beta, theta_a, eta, theta)`` and maps them to the nine joint Euler angles the same way
+    (:func:`symmetric_to_joint_angles`); this class holds that mapping once for
+    :class:`~papilio.kinematics.FourierJointKinematics`,
+    :class:`~papilio.kinematics.SampledJointKinematics` and
+    :class:`~papilio.kinematics.FeiYangKinematics`.
+    """
+
+    __slots__ = ()
+
+    def joint_angles(self, t: ArrayLike) -> JointAngles:
+        """The nine joint Euler angles, rates and accelerations at times ``t`` [s].
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s].
+
+        Returns
+        -------
+        JointAngles
+            Angles [rad], rates [rad/s], accelerations [rad/s^2].
+        """
+        return symmetric_to_joint_angles(*self.symmetric_angles(t))
+
+
 @runtime_checkable
 class JointTrajectory(Protocol):
     """Anything that prescribes the four symmetric joint angles as functions of time.

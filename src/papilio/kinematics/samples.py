@@ -31,8 +31,7 @@ from papilio.kinematics.fourier import YOKOYAMA2013_ORDERS, FourierJointKinemati
 from papilio.kinematics.joint_angles import (
     SYMMETRIC_ANGLE_NAMES,
     FloatArray,
-    JointAngles,
-    symmetric_to_joint_angles,
+    SymmetricJointAngles,
 )
 
 if TYPE_CHECKING:
@@ -43,7 +42,7 @@ CLOSURE_TOLERANCE: float = 1e-6
 
 
 @dataclass(frozen=True)
-class SampledJointKinematics:
+class SampledJointKinematics(SymmetricJointAngles):
     """Symmetric joint angles sampled over one period, periodic cubic-spline interpolation.
 
     Build with :meth:`from_arrays` or :meth:`from_csv`.
@@ -223,21 +222,6 @@ class SampledJointKinematics:
         tau = self.times[0] + np.mod(t - self.times[0], self.period)
         s = self._spline
         return s(tau), s(tau, 1), s(tau, 2)
-
-    def joint_angles(self, t: ArrayLike) -> JointAngles:
-        """The nine joint Euler angles, rates and accelerations at times ``t`` [s].
-
-        Parameters
-        ----------
-        t : array_like
-            Times [s].
-
-        Returns
-        -------
-        JointAngles
-            Angles [rad], rates [rad/s], accelerations [rad/s^2].
-        """
-        return symmetric_to_joint_angles(*self.symmetric_angles(t))
 
     def fit_fourier(
         self, orders: dict[str, int] | None = None
