@@ -149,10 +149,46 @@ def test_state_restore_round_trip_with_shed_rings() -> None:
     np.testing.assert_array_equal(np.array(got), np.array(expected))
 
 
-def _impulsive_start(leading_edge: str, alpha_deg: float, steps: int) -> tuple[float, float]:
+def test_newborn_vortex_leaves_the_wing_solution_of_the_held_sheets() -> None:
+    # The vortex a strip sheds is born on the edge with the attached segment's core
+    # (papilio.aero.vlm.leading_edge_shedding, "Where a new vortex is born"): in the step it is
+    # shed it and the bound vorticity it leaves coincide, so the wing's circulations are those
+    # of the same step with the sheets held (a model that cannot shed: lesp_critical = 50),
+    # and the newborn carries exactly the excess of the would-be leading-edge circulation
+    # over the limit. Checked on every step of the ramp where a strip sheds.
+    dt = CHORD / 4
+    shedding_model, held = _model("shedding"), _model("shedding", crit=50.0)
+    shedding_model.start(0.0, [_ramp(0)])
+    held.start(0.0, [_ramp(0)])
+    checked = 0
+    for n in range(1, 21):
+        held.restore(shedding_model.state())
+        before = shedding_model.leading_edge_wakes[0].strengths.copy()
+        shedding_model.step(n * dt, [_ramp(n)])
+        held.step(n * dt, [_ramp(n)])
+        shed = shedding_model.shedding_strips()[0]
+        assert not np.any(held.shedding_strips()[0])
+        g, g_held = shedding_model.circulation[0], held.circulation[0]
+        scale = np.abs(g_held).max()
+        np.testing.assert_allclose(g, g_held, rtol=0, atol=1e-12 * scale)
+        if np.any(shed):
+            checked += 1
+            sheet = shedding_model.leading_edge_wakes[0]
+            previous = before[0] if before.shape[0] else np.zeros(g.shape[1])
+            newborn = sheet.strengths[0] - previous  # attached-segment change = -free newborn
+            lesp_held = held.leading_edge_suction_parameters()[0]
+            excess = (np.sign(lesp_held) * CRIT - lesp_held) / lesp_held * (
+                g_held[0] + held.leading_edge_wakes[0].strengths[0])
+            np.testing.assert_allclose(newborn[shed], excess[shed], rtol=1e-9, atol=1e-12)
+            np.testing.assert_array_equal(newborn[~shed], 0.0)
+    assert checked >= 5
+
+
+def _impulsive_start(leading_edge: str, alpha_deg: float, steps_per_chord: int = 6
+                     ) -> tuple[float, float]:
     """Mean normal-force coefficient and centre of pressure [chords from the leading edge]
     of an AR 4 plate (6 x 12 panels) started impulsively at alpha in a unit stream, over the
-    travel from 2/3 of the steps to the end (free wake, U dt = c / 6)."""
+    travel from 4 to 6 chords (free wake, U dt = c / steps_per_chord)."""
     wing = LiftingSurface.from_planform(rectangular_planform(chord=CHORD, span=4.0), 6, 12,
                                         "cosine")
     model = _model(leading_edge, wing=wing)
@@ -160,8 +196,9 @@ def _impulsive_start(leading_edge: str, alpha_deg: float, steps: int) -> tuple[f
     normal = pose.rotation[:, 2]
     model.start(0.0, [pose])
     cn, xcp = [], []
+    steps = 6 * steps_per_chord
     for n in range(1, steps + 1):
-        loads = model.step(n * CHORD / 6, [pose])[0]
+        loads = model.step(n * CHORD / steps_per_chord, [pose])[0]
         force = float(loads.force @ normal)
         if n > 2 * steps // 3:
             cn.append(force / (0.5 * 4.0 * CHORD))
@@ -171,25 +208,33 @@ def _impulsive_start(leading_edge: str, alpha_deg: float, steps: int) -> tuple[f
 
 
 @pytest.mark.slow
-def test_impulsive_start_at_30_deg_moves_the_centre_of_pressure_to_the_separated_plate() -> None:
+def test_impulsive_start_at_30_deg_moves_the_centre_of_pressure_aft_converged_in_the_step(
+) -> None:
     # A plate at 30 deg sheds a leading-edge vortex that moves the centre of pressure aft of the
-    # attached flow's quarter chord. Reference: the separated flat plate of free-streamline
-    # theory (Kirchhoff flow; Rayleigh 1876, Phil. Mag. 2, 430; Lamb, Hydrodynamics, art. 77):
+    # attached flow's quarter chord, toward the separated flat plate of free-streamline theory
+    # (Kirchhoff flow; Rayleigh 1876, Phil. Mag. 2, 430; Lamb, Hydrodynamics, art. 77):
     # normal force C_N = 2 pi sin a / (4 + pi sin a) = 0.564 and centre of pressure
     # 3 c cos a / (4 (4 + pi sin a)) ahead of the mid-chord, 0.383 c from the leading edge.
-    # Measured 4-6 chords after the start: shedding 0.415 c (lesp 0.250 c), C_N 0.87 (lesp
-    # 1.73). Tolerance 0.05 c on the centre of pressure (the lattice is 3D, AR 4, and the flow
-    # still unsteady); the normal force must fall between the free-streamline value (a lower
-    # bound that experiments exceed: its wake is at free-stream pressure) and the attached
-    # lattice's (the lesp model, no vortex).
+    # Measured 4-6 chords after the start with the solver's default sheet core (0.6 mean
+    # chords): 0.302 c and C_N 1.19 at U dt = c/6, 0.323 c and 1.22 at c/12 (lesp: 0.250 c,
+    # 1.73). Asserted: the result converges with the step (C_N within 5%, x_cp within 0.03 c
+    # when the step halves; papilio's placement before, a newborn vortex a quarter step off the
+    # edge, moved x_cp from 0.42 to 0.59 c and C_N by 37%), the centre of pressure lies at
+    # least 0.04 c aft of the quarter chord and not beyond Rayleigh's by more than 0.03 c, and
+    # the normal force between the free-streamline value (a lower bound that experiments
+    # exceed: its wake is at free-stream pressure) and the attached lattice's.
     a = np.radians(30.0)
     cn_ref = 2 * np.pi * np.sin(a) / (4 + np.pi * np.sin(a))
     xcp_ref = 0.5 - 0.75 * np.cos(a) / (4 + np.pi * np.sin(a))
-    cn_shed, xcp_shed = _impulsive_start("shedding", 30.0, 36)
-    cn_lesp, xcp_lesp = _impulsive_start("lesp", 30.0, 36)
-    assert xcp_shed == pytest.approx(xcp_ref, abs=0.05)
+    cn_shed, xcp_shed = _impulsive_start("shedding", 30.0)
+    cn_fine, xcp_fine = _impulsive_start("shedding", 30.0, steps_per_chord=12)
+    cn_lesp, xcp_lesp = _impulsive_start("lesp", 30.0)
+    assert cn_fine == pytest.approx(cn_shed, rel=0.05)
+    assert xcp_fine == pytest.approx(xcp_shed, abs=0.03)
     assert xcp_lesp == pytest.approx(0.25, abs=0.02)  # attached flow: the quarter chord
-    assert cn_ref < cn_shed < cn_lesp
+    for cn, xcp in ((cn_shed, xcp_shed), (cn_fine, xcp_fine)):
+        assert 0.25 + 0.04 <= xcp <= xcp_ref + 0.03
+        assert cn_ref < cn < cn_lesp
 
 
 def test_vtk_wake_series_holds_the_leading_edge_sheets(tmp_path: Path) -> None:

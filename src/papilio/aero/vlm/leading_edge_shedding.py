@@ -46,9 +46,8 @@ The leading-edge sheet
 Each surface carries a second wake, a ring lattice whose node row 0 lies on the first ring row's
 leading segment (the ring nodes' row 0) and whose rows run away from the edge, newest first: the
 same structure as the trailing-edge wake (:class:`~papilio.aero.vlm.wake.Wake`), convected by the
-same integrator with the same cores, ages and age limit, and with its newest row placed a
-``shed_fraction`` of the way from the edge to where the flow carried the previous edge nodes.
-Every step a row is shed. Its strength on strip j is
+same integrator with the same cores, ages and age limit. Every step a row is shed. Its strength
+on strip j is
 
 - the previous newest strength where ``|LESP_j|`` stays at or below ``LESP_crit``: no new free
   vorticity leaves the edge (the segment between rows 0 and 1 carries nothing); the attached
@@ -61,6 +60,32 @@ A strip's sheet therefore holds free spanwise vorticity only where it shed, and 
 holds strip by strip: bound circulation plus the free circulation of both sheets is zero (every
 ring is closed). Sheets that carry no circulation are cut back to their newest row, so a model
 that never sheds does the same work as ``"lesp"`` and gives bit-identical results.
+
+Where a new vortex is born
+--------------------------
+The vortex shed in a step is born *on the edge*: node rows 0 and 1 of the sheet both lie on the
+leading-edge segment (the newest ring has no area), and the newborn free segment has the
+attached segment's core wherever the wings see it (:func:`shed_sheet_row`; the solver's cores).
+The newborn and the bound vorticity it leaves then coincide, so the wing's no-penetration
+solution is the one with the sheets held, and the newborn's strength is exactly the excess of
+the would-be leading-edge circulation over the limit, ``e_j - Gamma_le,j``: the vorticity above
+the critical value leaves the edge, and in the limit of small steps the shed circulation per
+step is the flux over that step (it halves when the step halves). In the next step the newborn
+leaves the edge with the edge's relative wind (the free stream minus the edge's motion) and
+takes the sheet's core; from then on it is a free vortex of the sheet like any other.
+
+Why not a vortex placed off the edge, as the trailing-edge wake's newest row is (a quarter of the
+way along the local wind, papilio's placement before) or as Ramesh et al. 2014 place each new
+discrete vortex (a third of the way to the previous one): the lattice lumps the bound
+vorticity near the edge on one vortex a quarter panel behind it, and a newborn a fraction of a
+millimetre from that vortex, inside a core of the sheet's size, hardly changes the flow at the
+collocation points. The limit then needs a newborn many times the excess (its strength scales
+like its distance over the core squared, so it grows as the step shrinks); a step later the
+same vortex, further off, acts with its full strength, the limit is overshot and the strip
+stops shedding, and the next steps repeat it. That was the step-to-step roughness of the loads
+at stroke reversal and at the ends of the shedding intervals, and the divergence at small
+steps (docs/aerodynamics.md, "Leading-edge vortex shedding", has the measurements, the
+third-of-the-way rule included).
 
 The solve
 ---------
@@ -97,10 +122,6 @@ from papilio.aero.vlm.wake import Wake
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
-#: Where the previous edge row of a sheet is put, as a fraction of the way from the edge to
-#: where the relative wind carried it: the trailing-edge wake's quarter-step rule (with 1, the
-#: prescribed butterfly's loads diverged within three flaps).
-SHEET_SHED_FRACTION = 0.25
 #: Smallest core radius of the sheets' free segments in the animal cases, in mean chords
 #: (``VortexLatticeModel(leading_edge_core_radius=...)``, set by
 #: :class:`papilio.simulate.runs.Simulation`; the solver's own default, for the classical
@@ -178,8 +199,14 @@ def strip_lesp(le_circulation: FloatArray, speed: FloatArray, scale: FloatArray)
 
 
 def shed_sheet_row(sheet: Wake, leading_edge: FloatArray, displacement: FloatArray, dt: float,
-                   shed_fraction: float, max_age: float | None) -> None:
+                   max_age: float | None) -> None:
     """Convect a leading-edge sheet and shed a new row whose strength holds the previous one's.
+
+    The newest ring is born with no area: its two node rows (0 and 1) both lie on the leading
+    edge, so the vortex this step sheds starts on the edge (module docstring, "Where a new
+    vortex is born"). The row that was on the edge one step ago has moved with the edge's
+    relative wind (the sheet's row-0 and row-1 velocities are the free stream's) and is now
+    row 2.
 
     Parameters
     ----------
@@ -191,13 +218,13 @@ def shed_sheet_row(sheet: Wake, leading_edge: FloatArray, displacement: FloatArr
         Displacement [m] of the sheet's nodes over the step (its shape).
     dt
         Step [s].
-    shed_fraction
-        Where the previous edge row is put, from the edge to where the flow carried it.
     max_age
         Age limit [s] of the rows (None: keep all).
     """
     sheet.advance(displacement, dt)
-    sheet.nodes[0] = leading_edge + shed_fraction * (sheet.nodes[0] - leading_edge)
+    # rows 0 and 1 moved together; row 0 returns to the edge, the newborn row joins it there
+    sheet.nodes[0] = leading_edge
+    sheet.ages[0] = 0.0
     sheet.shed_row(leading_edge)
     if sheet.n_rows > 1:
         sheet.strengths[0] = sheet.strengths[1]
@@ -208,7 +235,8 @@ def shed_sheet_row(sheet: Wake, leading_edge: FloatArray, displacement: FloatArr
 def cut_back(sheet: Wake) -> None:
     """Drop every row of a sheet that carries no circulation at all but the newest one.
 
-    The newest row stays: its far nodes are where the next shedding's vortex starts.
+    The newest ring stays (both its node rows on the edge, where the next shedding's vortex is
+    born).
 
     Parameters
     ----------

@@ -374,9 +374,8 @@ class VortexLatticeModel(AerodynamicModel):
         dropped, a strict one refused).
     leading_edge_core_radius
         ``"shedding"``: smallest core radius [m] of the leading-edge sheets' free segments;
-        default ``aged_wake_core_radius`` (the smallest mean panel chord). The butterfly cases
-        use :data:`~papilio.aero.vlm.leading_edge_shedding.SHEET_CORE_CHORDS` mean chords
-        (see there for why so thick).
+        default :data:`~papilio.aero.vlm.leading_edge_shedding.SHEET_CORE_CHORDS` times the
+        surfaces' mean chord (see there for why so thick).
     wake_precision
         Arithmetic of the velocities that convect a free wake's nodes (nine tenths of a
         flapping run's Biot-Savart work): ``"double"`` (default, float64) or ``"mixed"``
@@ -537,7 +536,7 @@ class VortexLatticeModel(AerodynamicModel):
             min(panel_chords) if aged_wake_core_radius is None else float(aged_wake_core_radius)
         )
         self.leading_edge_core_radius = (
-            self.aged_wake_core_radius if leading_edge_core_radius is None
+            shedding.SHEET_CORE_CHORDS * mean_chord if leading_edge_core_radius is None
             else float(leading_edge_core_radius)
         )
         if not self.leading_edge_core_radius >= 0:
@@ -1601,15 +1600,22 @@ class VortexLatticeModel(AerodynamicModel):
             displacement = _ab2_displacement(
                 current[i], None if previous is None else previous[i], dt, state.previous_dt)
             shedding.shed_sheet_row(sheets[i], placed.ring_nodes[0], displacement, dt,
-                                    shedding.SHEET_SHED_FRACTION, self.max_wake_age)
+                                    self.max_wake_age)
 
-    def _sheet_lattice(self, s: int, row0_core_sq: float, floor_sq: float, first_row: int = 0
+    def _sheet_lattice(self, s: int, row0_core_sq: float, floor_sq: float, first_row: int = 0,
+                       birth_core_sq: float | None = None
                        ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """Sheet s (its ring rows from ``first_row``) as a lattice: nodes (3, R+1, C+1), net
-        strengths, squared cores (the attached row 0 with ``row0_core_sq``, all >= floor)."""
+        strengths, squared cores (the attached row 0 with ``row0_core_sq``, the newborn row 1
+        with ``birth_core_sq`` where given, all >= floor)."""
         sheet = self.leading_edge_wakes[s]
         span, chord = net_segment_strengths(sheet.strengths[first_row:])
-        cores = self._sheet_row_cores(sheet)[first_row:]
+        cores = self._sheet_row_cores(sheet)
+        if birth_core_sq is not None and cores.shape[0] > 1:
+            # the newborn vortex on the edge, seen by a wing as its bound counterpart is
+            # (papilio.aero.vlm.leading_edge_shedding, "Where a new vortex is born")
+            cores[1] = birth_core_sq
+        cores = cores[first_row:]
         if first_row == 0:
             cores[0] = row0_core_sq
         cores = np.maximum(cores, floor_sq)
@@ -1624,12 +1630,14 @@ class VortexLatticeModel(AerodynamicModel):
         return cores
 
     def _add_sheet_velocity(self, targets: FloatArray, s: int, row0_core_sq: float,
-                            floor_sq: float, out: FloatArray) -> None:
-        """Add the velocity that sheet s induces at ``targets`` (3, M) to ``out``."""
+                            floor_sq: float, out: FloatArray, on_wing: bool = False) -> None:
+        """Add the velocity that sheet s induces at ``targets`` (3, M) to ``out``
+        (``on_wing``: targets on a wing, which see the newborn row with the row-0 core)."""
         sheet = self.leading_edge_wakes[s]
         if sheet.n_rows == 0 or not np.any(sheet.strengths):
             return
-        nodes, span, chord, cores = self._sheet_lattice(s, row0_core_sq, floor_sq)
+        nodes, span, chord, cores = self._sheet_lattice(
+            s, row0_core_sq, floor_sq, birth_core_sq=row0_core_sq if on_wing else None)
         lattice_velocities(targets, nodes, span, chord, cores, out)
 
     def _solve_with_sheets(self, state: VortexLatticeState, matrix: FloatArray, rhs: FloatArray,
@@ -1650,21 +1658,30 @@ class VortexLatticeModel(AerodynamicModel):
         older = np.zeros((3, n_total))
         for s, sheet in enumerate(sheets):
             if sheet.n_rows > 1 and np.any(sheet.strengths[1:]):
-                nodes, span, chord, cores = self._sheet_lattice(s, 0.0, 0.0, first_row=1)
-                lattice_velocities(colloc_soa, nodes, span, chord, cores, older)
+                for r in range(self.n_surfaces):
+                    # wing r sees the newborn row as it sees the attached row 0
+                    nodes, span, chord, cores = self._sheet_lattice(
+                        s, 0.0, 0.0, first_row=1, birth_core_sq=core_sq if r == s else cross_sq)
+                    own = slice(self._offsets[r], self._offsets[r + 1])
+                    part = np.zeros((3, own.stop - own.start))
+                    lattice_velocities(np.ascontiguousarray(colloc_soa[:, own]), nodes, span,
+                                       chord, cores, part)
+                    older[:, own] += part
         rhs = rhs - np.einsum("ji,ij->i", older, all_normals)
 
         def newest_influence() -> FloatArray:
             blocks = []
             for s, sheet in enumerate(sheets):
-                wake_cores = self._sheet_row_cores(sheet)
+                # the newest ring: rows 0 and 1 on the edge, both with the attached row's core
+                # (it adds nothing to the normal velocities: the newborn and its bound
+                # counterpart coincide; kept general for a sheet whose rows differ)
                 nodes = np.ascontiguousarray(sheet.nodes[:2])
                 block = np.empty((n_total, sheet.strengths.shape[1]))
                 ring_normal_influence(all_colloc, all_normals, nodes,
-                                      np.array([cross_sq, max(cross_sq, wake_cores[1])]), block)
+                                      np.array([cross_sq, cross_sq]), block)
                 own = slice(self._offsets[s], self._offsets[s + 1])
                 ring_normal_influence(self._placed[s].collocation, self._placed[s].normals,
-                                      nodes, np.array([core_sq, wake_cores[1]]), block[own])
+                                      nodes, np.array([core_sq, core_sq]), block[own])
                 blocks.append(block)
             return np.concatenate(blocks, axis=1)
 
@@ -1718,7 +1735,7 @@ class VortexLatticeModel(AerodynamicModel):
             induced = np.zeros_like(targets)
             for s in active:
                 self._add_sheet_velocity(targets, s, core_sq if r == s else cross_sq,
-                                         0.0 if r == s else cross_sq, induced)
+                                         0.0 if r == s else cross_sq, induced, on_wing=True)
             v_span, v_chord = segment_velocity[r]
             n_span = v_span.shape[0] * v_span.shape[1]
             v_span += induced[:, :n_span].T.reshape(v_span.shape)
@@ -1757,10 +1774,10 @@ class VortexLatticeModel(AerodynamicModel):
         for sheet in sheets:
             n = sheet.nodes.shape[0] * sheet.nodes.shape[1]
             v = induced[:, start : start + n].T.reshape(sheet.nodes.shape) + self.freestream
-            # the edge row leaves with the free stream alone (the edge's relative wind): the
-            # attached flow's velocity at a sharp edge runs along the plate, and a sheet shed
-            # along it lies on the panels and rolls up through them
-            v[0] = self.freestream
+            # the edge row and the newborn row on it leave with the free stream alone (the
+            # edge's relative wind): the attached flow's velocity at a sharp edge runs along
+            # the plate, and a sheet shed along it lies on the panels and rolls up through them
+            v[:2] = self.freestream
             velocities.append(v)
             start += n
         state.leading_edge_wake_velocity = velocities
