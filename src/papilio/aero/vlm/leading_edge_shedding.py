@@ -122,21 +122,18 @@ from papilio.aero.vlm.wake import Wake
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
-#: Smallest core radius of the sheets' free segments in the animal cases, in mean chords
-#: (``VortexLatticeModel(leading_edge_core_radius=...)``, set by
-#: :class:`papilio.simulate.runs.Simulation`; the solver's own default, for the classical
-#: plates, is the smallest mean panel chord). Why so thick: where the leading-edge
-#: suction parameter reverses at a butterfly's stroke reversal, the circulation that the
-#: downstroke left bound at the edge is released within a few steps, a vortex of the size of
-#: the wing's whole circulation a fraction of a millimetre from the edge. With the wake's cores
-#: (the smallest mean panel chord, 3.9 mm, 0.16 mean chords on 6 x 12 panels) the prescribed
-#: butterfly's lift jumped by 10-25 times its weight from step to step and the free flight's
-#: lead-in diverged; with twice that core the lift roughness was 1.2, with four times (0.63
-#: mean chords) 0.10 (docs/aerodynamics.md). On a plate started at 30 deg in a steady stream no
-#: stroke reverses and the thin default holds (its centre of pressure agrees with Rayleigh's);
-#: there 0.6 mean chords moves it to 0.31 c instead of 0.42 c. A chord-sized core is what a
-#: real leading-edge vortex is (it grows to the chord's size over a stroke); being a length of
-#: the wing, not of the mesh, it keeps the model the same on every mesh.
+#: Smallest core radius of the sheets' free segments, in mean chords: the solver's default
+#: (``VortexLatticeModel(leading_edge_core_radius=...)``) and the animal cases' (set by
+#: :class:`papilio.simulate.runs.Simulation` from the wing's area over its length). A length
+#: of the wing, not of the mesh, so that the model is the same on every mesh; a real
+#: leading-edge vortex grows to the chord's size within a stroke. Why not thinner: the sheet
+#: leaves the edge along the plate and lies 1-3 mm above the panels (no roll-up at these
+#: cores), where the lattice holds no-penetration only at the collocation points. With thinner
+#: cores the loads turn rough as the step shrinks: an AR 4 plate started at 30 deg
+#: (docs/aerodynamics.md) stays smooth at U dt = c/6, c/12 and c/24 with 0.45 and 0.6 mean
+#: chords, not with 0.3 (rough at c/24) or 0.1-0.2 (rough at c/12); the prescribed butterfly
+#: on 4 x 8 panels diverged with 0.1, was rough with 0.3 (lift roughness 0.99 over its second
+#: flap) and smoothest with 0.6 (0.21 over its third; 0.9: 0.42).
 SHEET_CORE_CHORDS = 0.6
 #: Solves per step after the first one (each may add shedding strips).
 MAX_FLAG_ITERATIONS = 5
