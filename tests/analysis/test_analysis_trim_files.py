@@ -26,6 +26,12 @@ def case_file(tmp_path_factory) -> Path:
     return p
 
 
+@pytest.fixture(scope="module")
+def beta_trim(case_file: Path):
+    """One iteration of the search over beta.C0 (three tests start from it; computed once)."""
+    return find_periodic_orbit(load_case(case_file), ("beta.C0",), max_iterations=1)
+
+
 def test_trimmed_case_reproduces_the_orbit_period(case_file: Path, tmp_path: Path) -> None:
     case = load_case(case_file)
     res = find_periodic_orbit(case, ("beta.C0", "theta_a.C0"), max_iterations=1)
@@ -64,10 +70,11 @@ def test_trim_cli_bad_input_leaves_nothing(case_file: Path, tmp_path: Path, caps
     assert "--start-from" in capsys.readouterr().err
 
 
-def test_trim_starts_from_another_orbits_record(case_file: Path, tmp_path: Path) -> None:
+def test_trim_starts_from_another_orbits_record(case_file: Path, tmp_path: Path,
+                                                beta_trim) -> None:
     """``--start-from``: the search's start is the record's body state (y_t a gauge)."""
     case = load_case(case_file)
-    res = find_periodic_orbit(case, ("beta.C0",), max_iterations=1)
+    res = beta_trim
     start = dict(zip(res.pmap.state_names, map(float, res.x0 + 0.01 * res.pmap.scales),
                      strict=True))
     rec = tmp_path / "start.json"
@@ -82,10 +89,10 @@ def test_trim_starts_from_another_orbits_record(case_file: Path, tmp_path: Path)
                                              strict=True))
 
 
-def test_stability_cli_keys_and_files(case_file: Path, tmp_path: Path, capsys) -> None:
+def test_stability_cli_keys_and_files(case_file: Path, tmp_path: Path, capsys,
+                                     beta_trim) -> None:
     """``papilio stability`` prints exactly the issue's keys; the monodromy is consistent."""
-    case = load_case(case_file)
-    res = find_periodic_orbit(case, ("beta.C0",), max_iterations=1)
+    res = beta_trim
     PeriodicOrbit.from_trim(res).save(tmp_path / "orbit", source=case_file)
     out = tmp_path / "stab"
     code = main(["stability", str(tmp_path / "orbit"), "--out", str(out), "--json",
@@ -108,7 +115,7 @@ def test_stability_cli_keys_and_files(case_file: Path, tmp_path: Path, capsys) -
 
 
 def test_resampled_orbit_start_keeps_the_body_state(case_file: Path, tmp_path: Path,
-                                                     capsys) -> None:
+                                                     capsys, beta_trim) -> None:
     """``papilio trim --steps-per-flap``: a trimmed quasi-steady case re-sampled at another
     time step starts from the saved body state; the trimmed case written has the new step."""
     from dataclasses import replace
@@ -116,8 +123,7 @@ def test_resampled_orbit_start_keeps_the_body_state(case_file: Path, tmp_path: P
     from papilio.analysis.trim import resampled
     from papilio.simulate.checkpoint import SimulationState
 
-    case = load_case(case_file)
-    res = find_periodic_orbit(case, ("beta.C0",), max_iterations=1)
+    res = beta_trim
     files = PeriodicOrbit.from_trim(res).save(tmp_path / "orbit", source=case_file)
     trimmed = load_case(files["case"])
     saved = SimulationState.load(trimmed.free_flight.initial_state)
