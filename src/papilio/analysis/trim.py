@@ -193,7 +193,8 @@ class _Problem:
                  weights: FloatArray, energy_weight: float, fd_step: float, tolerance: float,
                  progress: Progress | None, stage: str, counter: dict[str, int],
                  history: list[dict[str, Any]], refresh: int = 1,
-                 bound: float = PARAMETER_BOUND, avoid_crossing: bool = True) -> None:
+                 bound: float = PARAMETER_BOUND, avoid_crossing: bool = True,
+                 clearance_margin: float = 0.0) -> None:
         self.pmap, self.pool = pmap, pool
         self.x_ref, self.p_ref = x_ref, p_ref
         m = len(pmap.state_names)
@@ -216,16 +217,18 @@ class _Problem:
         self.constrained = bool(avoid_crossing) and hasattr(pmap, "sagittal_clearance") \
             and np.isfinite(pmap.sagittal_clearance(self.p_ref))
         self._clearance: dict[bytes, float] = {}
+        self.margin = float(clearance_margin)
 
     def clearance_residual(self, z: FloatArray) -> FloatArray:
-        """The constraint entry ``max(0, -c) / CLEARANCE_SCALE`` (empty when unconstrained)."""
+        """The constraint entry ``max(0, margin - c) / CLEARANCE_SCALE`` (empty when
+        unconstrained)."""
         if not self.constrained:
             return np.empty(0)
         _, p = self.point(z)
         key = p.tobytes()
         if key not in self._clearance:
             self._clearance[key] = float(self.pmap.sagittal_clearance(p))
-        return np.array([max(0.0, -self._clearance[key]) / CLEARANCE_SCALE])
+        return np.array([max(0.0, self.margin - self._clearance[key]) / CLEARANCE_SCALE])
 
     # unknowns <-> (x, p)
     def point(self, z: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -508,6 +511,7 @@ def find_periodic_orbit(
     *,
     base: SimulationState | None = None,
     wake_updates: int | None = None,
+    warmup: int = 0,
     **options: Any,
 ) -> TrimResult:
     """Search a periodic orbit of the free flight of ``case`` (module docstring).
@@ -524,6 +528,10 @@ def find_periodic_orbit(
         Saved state the flights start from (default :func:`release_state` of the case).
     wake_updates
         Re-basings on the orbit's own wake (default :func:`default_wake_updates`).
+    warmup
+        Warm-up periods of every flight (0: the frozen-wake map; ``n >= 1``: the map measured
+        after ``n`` periods of the candidate, body reset each period, wake carried on:
+        :class:`papilio.analysis.warmed.WarmedMap`).
     **options
         Those of :func:`solve_orbit` (``weights``, ``energy_weight``, ``tolerance``,
         ``max_iterations``, ``fd_step``, ``pool``, ``progress``).
@@ -534,7 +542,11 @@ def find_periodic_orbit(
         The orbit's state, parameters, residual, energy loss and cost, and the search's counts.
     """
     base = release_state(case) if base is None else base
-    pmap = PeriodMap(case, base, parameters)
+    pmap: Any = PeriodMap(case, base, parameters)
+    if warmup:
+        from papilio.analysis.warmed import WarmedMap
+
+        pmap = WarmedMap(pmap, warmup)
     updates = default_wake_updates(case) if wake_updates is None else int(wake_updates)
     return solve_orbit(pmap, wake_updates=updates, **options)
 
@@ -553,6 +565,7 @@ def solve_orbit(
     jacobian_refresh: int = 1,
     parameter_bound: float = PARAMETER_BOUND,
     avoid_crossing: bool = True,
+    clearance_margin: float = 0.0,
     pool: FlightPool | None = None,
     progress: Progress | None = None,
 ) -> TrimResult:
@@ -587,6 +600,11 @@ def solve_orbit(
     avoid_crossing
         Reject points whose kinematics make the plates cross (module docstring, "Crossing
         wings"; needs ``pmap.crossings``).
+    clearance_margin
+        Smallest clearance [m] of the wings from the thorax's sagittal plane that the
+        constraint residual accepts (module docstring, "Crossing wings"; default 0). A free
+        wake needs a margin: with the wings touching at the top of the stroke the flight is
+        rough in the kinematics (docs/periodic.md, "The free-wake orbit").
     pool
         Flies the Jacobian columns (default: serial).
     progress
@@ -616,7 +634,7 @@ def solve_orbit(
             name = "periodic" if stage == 0 else f"wake update {stage}"
             prob = _Problem(pmap, pool, x, p, w, energy_weight, fd_step, tolerance, progress,
                             name, counter, history, jacobian_refresh, parameter_bound,
-                            avoid_crossing)
+                            avoid_crossing, clearance_margin)
             z = prob.solve_periodic(max_iterations)
             if energy_weight > 0 and stage == wake_updates and prob.n > m:
                 prob.stage = "cost J"

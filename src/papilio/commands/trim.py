@@ -68,6 +68,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                         "in between (1: every iteration; default 3)")
     p.add_argument("--parameter-bound", type=float, default=0.35,
                    help="largest change of each parameter [rad] (default 0.35)")
+    p.add_argument("--fd-step", type=float, default=0.05,
+                   help="forward-difference step in state scales / 0.01 rad (default 0.05; "
+                        "a free wake needs ~1: its flights are noisy at 1e-4 rad)")
+    p.add_argument("--clearance-margin-mm", type=float, default=0.0,
+                   help="keep the wings this far from the thorax's sagittal plane [mm] "
+                        "(default 0)")
+    p.add_argument("--warmup-periods", type=int, default=0,
+                   help="fly this many periods of each candidate first (body reset each "
+                        "period, wake carried on) and measure the next: the wake made by the "
+                        "candidate (default 0: the base state's wake)")
     p.add_argument("--energy-weight", type=float, default=0.0,
                    help="R of Senda et al. 2012's cost J [1/J] (0: periodicity only)")
     p.add_argument("--steps-per-flap", type=int, default=None,
@@ -121,6 +131,10 @@ def main(args: argparse.Namespace) -> int:
                             ("--jacobian-refresh", args.jacobian_refresh,
                              args.jacobian_refresh >= 1),
                             ("--energy-weight", args.energy_weight, args.energy_weight >= 0),
+                            ("--fd-step", args.fd_step, args.fd_step > 0),
+                            ("--clearance-margin-mm", args.clearance_margin_mm,
+                             args.clearance_margin_mm >= 0),
+                            ("--warmup-periods", args.warmup_periods, args.warmup_periods >= 0),
                             ("--wake-updates", args.wake_updates,
                              args.wake_updates is None or args.wake_updates >= 0)):
         if not ok:
@@ -151,12 +165,15 @@ def main(args: argparse.Namespace) -> int:
                                      wake_updates=args.wake_updates,
                                      jacobian_refresh=args.jacobian_refresh,
                                      parameter_bound=args.parameter_bound,
+                                     fd_step=args.fd_step, warmup=args.warmup_periods,
+                                     clearance_margin=1e-3 * args.clearance_margin_mm,
                                      energy_weight=args.energy_weight, pool=pool, progress=line)
         how = pool.description
     orbit = PeriodicOrbit.from_trim(result, record={
         "case": str(args.case), "workers": how, "tolerance": args.tolerance,
         "jacobian_refresh": args.jacobian_refresh, "parameter_bound": args.parameter_bound,
-        "max_iterations": args.max_iterations,
+        "max_iterations": args.max_iterations, "fd_step": args.fd_step,
+        "clearance_margin_mm": args.clearance_margin_mm, "warmup_periods": args.warmup_periods,
         "command": "papilio trim " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["trim"]
         else "papilio trim"})
     files = orbit.save(out, source=args.case)

@@ -18,12 +18,14 @@ picklable (they run in worker processes).
   so that ``u*(t) = a cos(wt) + m`` is an orbit for ``p = 0``, and a cyclic gauge state like
   the butterfly's height: a nonlinear shooting problem with a trim parameter and a known
   solution.
+* :class:`MemoryDuffing`: the forced Duffing oscillator with a hidden memory (a toy wake)
+  carried from the map's base state, whose orbit with the memory it makes is known.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -254,4 +256,90 @@ class ForcedDuffing(_PeriodicODE):
         return np.array([ud, udd, u - self.m])
 
 
-__all__ = ["DampedMathieu", "ForcedDuffing", "RotatingLinearSystem"]
+@dataclass
+class MemoryDuffing(ForcedDuffing):
+    """:class:`ForcedDuffing` with a hidden memory ``w`` (a toy "wake") that acts back on it.
+
+    ``u'' + c u' + k u + mu u^3 = f(t) + b p + kappa w`` and ``w' = (u - w) / tau``: ``w`` is a
+    low-pass of the motion (the wake a flight leaves), not part of the body state
+    ``(u, udot, s)``. It is carried from the map's base, like the vortex lattice's wake in
+    :class:`papilio.analysis.periodic.PeriodMap`: every flight starts with ``w = memory``.
+    ``f(t)`` is :class:`ForcedDuffing`'s minus ``kappa w*(t)``, with ``w*(t) = m + a Re(
+    e^(i omega t) / (1 + i omega tau))`` the periodic response of the memory to the orbit
+    ``u*(t) = a cos(omega t) + m``: so ``u*`` with ``w*`` is an orbit of the full system, and
+    ``(a + m, 0, 0)``, ``p = 0`` the known solution of the periodicity equations *with the
+    memory it makes*. With another memory at the start (``memory != w*(0)``) the frozen map's
+    fixed point is another point (the frozen-wake orbit of the butterfly); the tests check that
+    :class:`papilio.analysis.warmed.WarmedMap` finds the true one.
+
+    Attributes
+    ----------
+    kappa, tau
+        Feedback gain of the memory and its time constant [s].
+    memory
+        ``w`` at the start of every flight (the base state's memory).
+    """
+
+    kappa: float = 1.5
+    tau: float = 2.0
+    memory: float = 0.0
+
+    def orbit_memory(self, t: float = 0.0) -> float:
+        """``w*(t)``, the memory of the orbit.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+
+        Returns
+        -------
+        float
+            ``w*(t)``.
+        """
+        z = np.exp(1j * self.omega * t) / (1.0 + 1j * self.omega * self.tau)
+        return float(self.m + self.a * z.real)
+
+    def _forcing(self, t: float) -> float:
+        return super()._forcing(t) - self.kappa * self.orbit_memory(t)
+
+    def fly(self, x: ArrayLike, p: ArrayLike | None = None, periods: int = 1,
+            trajectory: bool = False) -> Flight:
+        """Integrate from the body state ``x`` and the base's memory; the body state back."""
+        pv = np.asarray(self.p0 if p is None else p, dtype=float).reshape(-1)
+
+        def rhs(t: float, y: FloatArray) -> FloatArray:
+            u, ud, _, w = y
+            udd = (self._forcing(t) + self.b * pv[0] + self.kappa * w - self.c * ud
+                   - self.k * u - self.mu * u**3)
+            return np.array([ud, udd, u - self.m, (u - w) / self.tau])
+
+        y0 = np.append(np.asarray(x, dtype=float), self.memory)
+        sol = solve_ivp(rhs, (0.0, periods * self.period), y0, method="DOP853", rtol=1e-11,
+                        atol=1e-13)
+        f = _flight(sol.t, sol.y[:3], trajectory)
+        f.q = sol.y[:, -1].copy()  # the full end state, memory included
+        return f
+
+    def rebased(self, x: ArrayLike, p: ArrayLike, periods: int = 1) -> MemoryDuffing:
+        """The map whose base memory is the one a flight of ``periods`` from ``(x, p)`` leaves.
+
+        Parameters
+        ----------
+        x : array_like
+            Body state.
+        p : array_like
+            Parameters.
+        periods : int
+            Periods flown.
+
+        Returns
+        -------
+        MemoryDuffing
+            The re-based map.
+        """
+        end = self.fly(x, p, periods).q
+        return replace(self, memory=float(end[3]))
+
+
+__all__ = ["DampedMathieu", "ForcedDuffing", "MemoryDuffing", "RotatingLinearSystem"]
