@@ -17,6 +17,7 @@ import pytest
 from papilio.analysis.flights import FlightPool
 from papilio.analysis.floquet import floquet_modes, monodromy, nonlinear_check, step_study
 from papilio.analysis.trim import solve_orbit
+from papilio.errors import ConfigError
 from papilio.verification.periodic_systems import (
     DampedMathieu,
     ForcedDuffing,
@@ -45,6 +46,17 @@ def test_broyden_updates_find_the_same_orbit_with_fewer_flights() -> None:
     np.testing.assert_allclose(secant.x0, full.x0, atol=1e-8)
     np.testing.assert_allclose(secant.p0, full.p0, atol=1e-8)
     assert secant.flights < full.flights
+
+
+def test_damped_newton_finds_the_known_duffing_orbit() -> None:
+    sys_ = ForcedDuffing()
+    res = solve_orbit(sys_, tolerance=1e-9, max_iterations=30, fd_step=1e-6, solver="newton")
+    x_ref, p_ref = sys_.orbit()
+    assert res.converged
+    np.testing.assert_allclose(res.x0[:2], x_ref[:2], atol=1e-7)
+    np.testing.assert_allclose(res.p0, p_ref, atol=1e-7)
+    with pytest.raises(ConfigError, match="solver"):
+        solve_orbit(sys_, solver="bfgs")
 
 
 def test_monodromy_matches_the_analytic_one() -> None:

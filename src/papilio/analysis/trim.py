@@ -77,6 +77,18 @@ feathering), not on one parameter. With the barrier alone the search stalled on 
 (every step of the lumped-vortex search of B crossed, residual 9 for 9 iterations).
 ``avoid_crossing=False`` turns both off.
 
+Rough maps
+----------
+The free wake's once-per-period map of Parantica sita B (4 x 8 panels) is not smooth on the
+scale of the forward-difference steps: along a line in the unknowns it wiggles by 0.5-1
+periodicity tolerance over 0.3-0.5 scaled units (0.003-0.005 rad of the parameters), from the
+free wake's roll-up (the rigid wake's map is linear there to 1e-3; docs/periodic.md, "The
+free-wake orbit"). The trust-region solver then ends: its model, built from the
+finite-difference slope, predicts a decrease that short steps on the wiggles do not give, the
+radius shrinks to ``xtol`` and it stops. ``fd_step`` of 1-2 scaled units averages the slope
+over the wiggles, and ``solver = "newton"`` takes damped Gauss-Newton steps (1, 1/2, 1/4 of
+the minimum-norm step, the best kept) without shrinking a radius.
+
 The wake
 --------
 Each flight starts from the map's base state (wake included; see
@@ -123,6 +135,8 @@ CROSSING_PENALTY = 1e6
 #: Scale [m] of the wings' sagittal-plane clearance residual (module docstring): a wing 0.02 mm
 #: past the plane weighs as much as a periodicity error at its tolerance.
 CLEARANCE_SCALE = 2e-5
+#: Longest Gauss-Newton step of ``solver = "newton"`` [scaled units].
+NEWTON_MAX_STEP = 10.0
 #: ``progress(iteration, residual_norm, cost_J, energy_loss_J, stage)``.
 Progress = Callable[[int, float, float, float, str], None]
 
@@ -393,6 +407,67 @@ class _Problem:
         assert self.best is not None
         return self.best[1]
 
+    # phase 1, for rough maps
+    def solve_newton(self, max_iterations: int, max_step: float = NEWTON_MAX_STEP
+                     ) -> FloatArray:
+        """Damped Gauss-Newton steps without a trust region (``solver = "newton"``).
+
+        Every iteration: the forward-difference Jacobian (step ``fd_step``), the minimum-norm
+        Gauss-Newton step of the residual and the clearance row, shortened to ``max_step``
+        (scaled units), tried at 1, 1/2 and 1/4 of its length; the first that lowers the
+        residual norm is taken, else the best of the three (a rough map: the trust-region
+        solver shrinks its radius to nothing where the local slope differs from the
+        finite-difference one; see the module docstring, "Rough maps"). Returns the best
+        point flown.
+        """
+        k = len(self.free)
+        lim = self.bound / PARAMETER_SCALE
+        z = np.zeros(self.n)
+        for _ in range(max_iterations):
+            r, jr, _, e = self.jacobian(z)
+            self.report(r, e)
+            c = self.clearance_residual(z)
+            if np.max(np.abs(r)) <= self.tol and np.all(c <= self.tol):
+                break
+            A = np.vstack([self.weights[:, None] * jr, self._clearance_row(z)])
+            b = np.concatenate([self.weights * r, c])
+            dz = -np.linalg.lstsq(A, b, rcond=1e-8)[0]
+            size = float(np.linalg.norm(dz))
+            if size > max_step:
+                dz *= max_step / size
+            norm0 = float(np.linalg.norm(b))
+            tried = []
+            for a in (1.0, 0.5, 0.25):
+                zt = z + a * dz
+                zt[k:] = np.clip(zt[k:], -lim, lim)
+                if self.crosses(zt):
+                    continue
+                rt, _ = self.evaluate(zt)
+                nt = float(np.linalg.norm(np.concatenate([self.weights * rt,
+                                                          self.clearance_residual(zt)])))
+                tried.append((nt, zt))
+                if nt < norm0:
+                    break
+            if not tried:
+                break
+            z = min(tried, key=lambda t: t[0])[1]
+        assert self.best is not None
+        return self.best[1]
+
+    def _clearance_row(self, z: FloatArray) -> FloatArray:
+        """Forward-difference row of the clearance residual (the states do not move wings)."""
+        c0 = self.clearance_residual(z)
+        if c0.size == 0:
+            return np.empty((0, self.n))
+        row = np.zeros((1, self.n))
+        for j in range(len(self.free), self.n):
+            e = np.zeros(self.n)
+            e[j] = self.h
+            if self.crosses(z + e):
+                e = -e
+            row[0, j] = (self.clearance_residual(z + e)[0] - c0[0]) / e[j]
+        return row
+
     # phase 2
     def minimize_cost(self, z0: FloatArray, max_iterations: int) -> FloatArray:
         cache: dict[bytes, tuple[FloatArray, FloatArray, FloatArray, float]] = {}
@@ -566,6 +641,7 @@ def solve_orbit(
     parameter_bound: float = PARAMETER_BOUND,
     avoid_crossing: bool = True,
     clearance_margin: float = 0.0,
+    solver: str = "trf",
     pool: FlightPool | None = None,
     progress: Progress | None = None,
 ) -> TrimResult:
@@ -605,6 +681,9 @@ def solve_orbit(
         constraint residual accepts (module docstring, "Crossing wings"; default 0). A free
         wake needs a margin: with the wings touching at the top of the stroke the flight is
         rough in the kinematics (docs/periodic.md, "The free-wake orbit").
+    solver
+        ``"trf"`` (:func:`scipy.optimize.least_squares`, default) or ``"newton"`` (damped
+        Gauss-Newton steps without a trust region, for rough maps: module docstring).
     pool
         Flies the Jacobian columns (default: serial).
     progress
@@ -621,6 +700,8 @@ def solve_orbit(
     if w.shape != (m,) or np.any(w <= 0):
         raise ConfigError(f"weights = {weights!r}: need {m} positive numbers for "
                           f"{pmap.state_names}")
+    if solver not in ("trf", "newton"):
+        raise ConfigError(f"solver = {solver!r}: choose 'trf' or 'newton'")
     if not (energy_weight >= 0 and math.isfinite(energy_weight)):
         raise ConfigError(f"energy_weight = {energy_weight!r}: must be a finite number >= 0")
     own_pool = pool is None
@@ -635,7 +716,8 @@ def solve_orbit(
             prob = _Problem(pmap, pool, x, p, w, energy_weight, fd_step, tolerance, progress,
                             name, counter, history, jacobian_refresh, parameter_bound,
                             avoid_crossing, clearance_margin)
-            z = prob.solve_periodic(max_iterations)
+            z = prob.solve_newton(max_iterations) if solver == "newton" \
+                else prob.solve_periodic(max_iterations)
             if energy_weight > 0 and stage == wake_updates and prob.n > m:
                 prob.stage = "cost J"
                 z = prob.minimize_cost(z, max_iterations)

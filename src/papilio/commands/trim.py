@@ -74,6 +74,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--clearance-margin-mm", type=float, default=0.0,
                    help="keep the wings this far from the thorax's sagittal plane [mm] "
                         "(default 0)")
+    p.add_argument("--solver", default="trf", choices=("trf", "newton"),
+                   help="trf: scipy least_squares (default); newton: damped Gauss-Newton "
+                        "steps, for rough maps (a free wake)")
     p.add_argument("--warmup-periods", type=int, default=0,
                    help="fly this many periods of each candidate first (body reset each "
                         "period, wake carried on) and measure the next: the wake made by the "
@@ -166,6 +169,7 @@ def main(args: argparse.Namespace) -> int:
                                      jacobian_refresh=args.jacobian_refresh,
                                      parameter_bound=args.parameter_bound,
                                      fd_step=args.fd_step, warmup=args.warmup_periods,
+                                     solver=args.solver,
                                      clearance_margin=1e-3 * args.clearance_margin_mm,
                                      energy_weight=args.energy_weight, pool=pool, progress=line)
         how = pool.description
@@ -174,7 +178,7 @@ def main(args: argparse.Namespace) -> int:
         "jacobian_refresh": args.jacobian_refresh, "parameter_bound": args.parameter_bound,
         "max_iterations": args.max_iterations, "fd_step": args.fd_step,
         "clearance_margin_mm": args.clearance_margin_mm, "warmup_periods": args.warmup_periods,
-        "command": "papilio trim " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["trim"]
+        "solver": args.solver, "command": "papilio trim " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["trim"]
         else "papilio trim"})
     files = orbit.save(out, source=args.case)
     rec = orbit.record
