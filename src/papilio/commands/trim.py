@@ -178,7 +178,8 @@ def main(args: argparse.Namespace) -> int:
         "jacobian_refresh": args.jacobian_refresh, "parameter_bound": args.parameter_bound,
         "max_iterations": args.max_iterations, "fd_step": args.fd_step,
         "clearance_margin_mm": args.clearance_margin_mm, "warmup_periods": args.warmup_periods,
-        "solver": args.solver, "command": "papilio trim " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["trim"]
+        "solver": args.solver,
+        "command": "papilio trim " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["trim"]
         else "papilio trim"})
     files = orbit.save(out, source=args.case)
     rec = orbit.record
