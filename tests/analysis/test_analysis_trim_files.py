@@ -56,6 +56,28 @@ def test_trimmed_case_reproduces_the_orbit_period(case_file: Path, tmp_path: Pat
     assert back.parameter_names == ("beta.C0", "theta_a.C0")
 
 
+def test_warmed_trim_saves_the_warmed_state(case_file: Path, tmp_path: Path) -> None:
+    """``warmup = 1``: the saved orbit starts after the warm-up, and ``papilio run`` of the
+    trimmed case flies the measured period bit for bit (the warm-up's own flight is the
+    re-based map's, by hand)."""
+    case = load_case(case_file)
+    res = find_periodic_orbit(case, ("beta.C0",), max_iterations=1, warmup=1,
+                              wake_updates=0)
+    by_hand = res.pmap.inner.rebased(res.x0, res.p0)
+    np.testing.assert_array_equal(res.pmap(res.x0, res.p0), by_hand(res.x0, res.p0))
+    files = PeriodicOrbit.from_trim(res).save(tmp_path / "warm", source=case_file)
+    trimmed = load_case(files["case"])
+    ds = Simulation(trimmed.with_flaps(1)).run().dataset
+    end = body_state(generalized(ds, "q").values[-1], generalized(ds, "qd").values[-1])
+    np.testing.assert_array_equal(end, by_hand(res.x0, res.p0))
+    # the saved start is one period later than the frozen map's base
+    assert ds["time"].values[0] == pytest.approx(res.pmap.inner.base.loop.t + case.period,
+                                                 abs=1e-12)
+    code = main(["trim", str(case_file), "--out", str(tmp_path / "never"),
+                 "--warmup-periods", "-1"])
+    assert code == 2 and not (tmp_path / "never").exists()
+
+
 def test_trim_cli_bad_input_leaves_nothing(case_file: Path, tmp_path: Path, capsys) -> None:
     out = tmp_path / "never"
     code = main(["trim", str(case_file), "--out", str(out), "--parameters", "beta.C7"])
