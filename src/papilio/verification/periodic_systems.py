@@ -274,6 +274,11 @@ class MemoryDuffing(ForcedDuffing):
 
     Attributes
     ----------
+    a, m, c, k, mu, b, omega
+        :class:`ForcedDuffing`'s coefficients.
+    state_names, parameter_names, gauge_states
+        Names of the states, of the trim parameters and of the states kept at their start
+        values (the period-map interface of :class:`papilio.analysis.periodic.PeriodMap`).
     kappa, tau
         Feedback gain of the memory and its time constant [s].
     memory
