@@ -310,7 +310,24 @@ class MemoryDuffing(ForcedDuffing):
 
     def fly(self, x: ArrayLike, p: ArrayLike | None = None, periods: int = 1,
             trajectory: bool = False) -> Flight:
-        """Integrate from the body state ``x`` and the base's memory; the body state back."""
+        """Integrate from the body state ``x`` and the base's memory; the body state back.
+
+        Parameters
+        ----------
+        x : array_like
+            Body state ``(u, udot, s)``.
+        p : array_like, optional
+            Parameter (default ``p0``).
+        periods : int
+            Periods flown.
+        trajectory : bool
+            Keep the body states of the integrator's steps.
+
+        Returns
+        -------
+        Flight
+            ``state`` the body state at the end, ``q`` the full end state (memory last).
+        """
         pv = np.asarray(self.p0 if p is None else p, dtype=float).reshape(-1)
 
         def rhs(t: float, y: FloatArray) -> FloatArray:
