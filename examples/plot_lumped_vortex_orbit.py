@@ -20,6 +20,7 @@ example about ten seconds. papilio has no free-wake orbit of B (docs/periodic.md
 was tried), so only Senda et al.'s second number has a counterpart here.
 """
 
+import warnings
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -28,13 +29,21 @@ import numpy as np
 import papilio
 from papilio.analysis.floquet import floquet_modes, leading_mode, monodromy
 from papilio.analysis.orbit import PeriodicOrbit
+from papilio.simulate.validity import TrailingEdgeFirstWarning
 
 root = Path(papilio.__file__).resolve().parents[2]   # the checkout (cases/ is not installed)
 orbit = PeriodicOrbit.load(root / "cases" / "yokoyama2013_periodic_no_wake.toml")
 pmap = orbit.period_map()
 x0, scales, names = orbit.x0, pmap.scales, pmap.state_names
-print("periodicity error (x(T) - x(0)) / scales:",
-      np.round((pmap(x0) - x0) / scales, 3).tolist(), "for", list(names))
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always", TrailingEdgeFirstWarning)
+    print("periodicity error (x(T) - x(0)) / scales:",
+          np.round((pmap(x0) - x0) / scales, 3).tolist(), "for", list(names))
+# every flight of this orbit warns the same (the thorax pitches to 94 deg each period):
+# printed once here, silenced for the flights below
+for w in caught[:1]:
+    print(f"note: {' '.join(str(w.message).split())}")
+warnings.simplefilter("ignore", TrailingEdgeFirstWarning)
 
 A = monodromy(pmap, x0)             # 2 x 5 one-period flights, step 0.1 state scale
 modes = floquet_modes(A, names, scales)

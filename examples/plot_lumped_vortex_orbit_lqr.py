@@ -24,6 +24,7 @@ docs/control.md has both designs' experiments (gust, abdominal mass) and their l
 """
 
 import tempfile
+import warnings
 from dataclasses import replace
 from pathlib import Path
 
@@ -37,7 +38,12 @@ from papilio.io.case import load_case
 from papilio.outputs import generalized
 from papilio.simulate import Simulation
 from papilio.simulate.config import ControlConfig, PerturbationConfig
+from papilio.simulate.validity import TrailingEdgeFirstWarning
 
+# every flight of this orbit warns that from about 0.47 T a wing moves trailing edge first
+# (the thorax pitches to 94 deg each period; outside the panel method's validity, see
+# papilio.simulate.validity and the orbit example): silenced for the 28 flights here
+warnings.simplefilter("ignore", TrailingEdgeFirstWarning)
 root = Path(papilio.__file__).resolve().parents[2]   # the checkout (cases/ is not installed)
 design = design_from_orbit(root / "cases" / "yokoyama2013_periodic_no_wake.toml",
                            inputs="all", workers=1)
