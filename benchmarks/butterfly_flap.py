@@ -17,6 +17,7 @@ prints one line per mesh::
 
     papilio panels=<bound panels, both wings> s_per_flap=<seconds of the last flap>
         cpu_s_per_flap=<CPU seconds of the last flap, all threads>
+        load1_start=<one-minute load average before the run> load1_end=<after it>
 
 ``--profile FILE`` writes a cProfile of the timed runs (read it with ``python -m pstats``);
 ``--tree`` overrides the case's ``aerodynamics.wake_solver`` (default ``auto``);
@@ -30,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import os
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -88,12 +90,13 @@ def main() -> None:
         nc, ns = (int(x) for x in mesh.lower().split("x"))
         if profiler is not None:
             profiler.enable()
+        load_start = os.getloadavg()[0]
         panels, times, cpu = flap_times(nc, ns, args.flaps, args.tree, args.precision,
                                         args.symmetry)
         if profiler is not None:
             profiler.disable()
-        print(f"papilio panels={panels} s_per_flap={times[-1]:.3f} cpu_s_per_flap={cpu[-1]:.3f}",
-              flush=True)
+        print(f"papilio panels={panels} s_per_flap={times[-1]:.3f} cpu_s_per_flap={cpu[-1]:.3f} "
+              f"load1_start={load_start:.2f} load1_end={os.getloadavg()[0]:.2f}", flush=True)
     if profiler is not None:
         profiler.dump_stats(args.profile)
 

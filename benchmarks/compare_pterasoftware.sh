@@ -7,9 +7,13 @@
 # benchmarks/pterasoftware_flapping_wing.py with the peer's venv (outside this repo), prints
 # both result lines and a final line
 #
-#   ratio peer_wall/papilio_wall=<x> CL_mean_rel_diff=<y>
+#   ratio peer_wall/papilio_wall=<x> CL_mean_rel_diff=<y> peer_cpu/papilio_cpu=<z>
 #
-# where CL_mean_rel_diff = (CL_peer - CL_papilio) / |CL_papilio| (signed).
+# where CL_mean_rel_diff = (CL_peer - CL_papilio) / |CL_papilio| (signed) and the CPU ratio
+# compares the CPU seconds of the two timed runs, all threads (robust to the machine's load
+# only where neither program spins: see OMP_WAIT_POLICY below). Each result line carries the
+# one-minute load average before and after its run: a wall ratio is valid only where the two
+# are alike.
 #
 # Environment:
 #   PTERA_PYTHON         the peer's python (default /work/ptera-venv/bin/python)
@@ -22,6 +26,11 @@
 #   PAPILIO_SYMMETRY     none (default: both halves computed, as PteraSoftware does) or mirror
 #                        (papilio computes the right half and reflects it)
 #   PTERA_HISTORY        if set, the peer also writes t, CL, CDi of every step to this file
+#   OMP_WAIT_POLICY      passed to both as set by the caller. papilio sets PASSIVE for itself
+#                        when unset (papilio.threads: idle OpenMP workers sleep instead of
+#                        spinning); the peer's Numba workers spin unless it is exported, which
+#                        costs it much of its wall time on a loaded machine. Export
+#                        OMP_WAIT_POLICY=PASSIVE for a like-for-like run on a shared machine.
 # The peer's venv:
 #   python3 -m venv /work/ptera-venv && /work/ptera-venv/bin/pip install pterasoftware==5.1.0
 set -euo pipefail
@@ -71,8 +80,10 @@ field() { # field NAME LINE -> the value of NAME=... in LINE
     sed -n "s/.*[[:space:]]$1=\([^[:space:]]*\).*/\1/p" <<<"$2"
 }
 awk -v wp="$(field wall_s "$peer")" -v wo="$(field wall_s "$ours")" \
-    -v cp="$(field CL_mean "$peer")" -v co="$(field CL_mean "$ours")" 'BEGIN {
+    -v cp="$(field CL_mean "$peer")" -v co="$(field CL_mean "$ours")" \
+    -v up="$(field cpu_s "$peer")" -v uo="$(field cpu_s "$ours")" 'BEGIN {
     if (wo == "" || wp == "" || co == "" || cp == "") { print "compare_pterasoftware.sh: could not parse the result lines" > "/dev/stderr"; exit 1 }
     d = co < 0 ? -co : co
-    printf "ratio peer_wall/papilio_wall=%.2f CL_mean_rel_diff=%+.4f\n", wp / wo, (cp - co) / d
+    cpu = (up != "" && uo != "" && uo > 0) ? sprintf(" peer_cpu/papilio_cpu=%.2f", up / uo) : ""
+    printf "ratio peer_wall/papilio_wall=%.2f CL_mean_rel_diff=%+.4f%s\n", wp / wo, (cp - co) / d, cpu
 }'

@@ -16,9 +16,12 @@ Usage::
 prints one line::
 
     papilio panels=<NC*NS> steps=<STEPS> wall_s=<s> CL_mean=<...> CDi_mean=<...> cpu_s=<s>
+        load1_start=<...> load1_end=<...>
 
 ``wall_s`` is the solver's wall time with the JIT already compiled (a short warm-up run
-precedes the timed one). ``--precision mixed`` convects the free wake with the float32 kernel
+precedes the timed one); ``cpu_s`` its CPU time, all threads; ``load1_start`` / ``load1_end``
+the machine's one-minute load average before and after it. ``--precision mixed`` convects
+the free wake with the float32 kernel
 (``VortexLatticeModel(wake_precision="mixed")``; default ``double``). ``--symmetry mirror``
 computes the right half and reflects it for the left (``VortexLatticeModel(mirror=...)``,
 :mod:`papilio.aero.vlm.mirror`; the case is mirror-symmetric); the default ``none`` computes
@@ -28,6 +31,7 @@ both halves, as PteraSoftware does.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -113,11 +117,13 @@ def main() -> None:
     args = parser.parse_args()
     # compile (or load) the kernels before timing
     run(2, 4, 3, args.wake, args.precision, args.symmetry)
+    load_start = os.getloadavg()[0]
     wall, cpu, cl, cd = run(args.nc, args.ns, args.steps, args.wake, args.precision,
                             args.symmetry)
     print(
         f"papilio panels={args.nc * args.ns} steps={args.steps} wall_s={wall:.3f} "
-        f"CL_mean={cl:.5f} CDi_mean={cd:.5f} cpu_s={cpu:.3f}"
+        f"CL_mean={cl:.5f} CDi_mean={cd:.5f} cpu_s={cpu:.3f} "
+        f"load1_start={load_start:.2f} load1_end={os.getloadavg()[0]:.2f}"
     )
 
 

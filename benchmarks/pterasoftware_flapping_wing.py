@@ -68,12 +68,19 @@ Usage::
 prints one line::
 
     pterasoftware panels=<NC*NS> steps=<STEPS> wall_s=<s> CL_mean=<...> CDi_mean=<...>
+        cpu_s=<s> load1_start=<...> load1_end=<...>
+
+``cpu_s`` is the CPU time of ``solver.run()`` summed over the process's threads (spinning
+OpenMP workers included: export ``OMP_WAIT_POLICY=PASSIVE`` to leave them out);
+``load1_start`` / ``load1_end`` are the machine's one-minute load average before and after
+the timed run (the run's wall time is only comparable with another's at similar loads).
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import os
 import time
 
 import numpy as np
@@ -179,23 +186,26 @@ def coefficients(problem: ps.problems.UnsteadyProblem) -> tuple[np.ndarray, np.n
 
 def run(
     n_chord: int, n_span: int, steps: int, wake: str, history: str | None = None
-) -> tuple[float, float, float]:
-    """Run the case; returns (solver wall seconds, CL mean, CDi mean) over the last flap."""
+) -> tuple[float, float, float, float]:
+    """Run the case; returns (solver wall seconds, solver CPU seconds of all threads, CL mean,
+    CDi mean over the last flap)."""
     problem = build_problem(n_chord, n_span, steps)
     solver = ps.unsteady_ring_vortex_lattice_method.UnsteadyRingVortexLatticeMethodSolver(
         unsteady_problem=problem
     )
     start = time.perf_counter()
+    start_cpu = time.process_time()
     solver.run(
         prescribed_wake=(wake == "prescribed"), calculate_streamlines=False, show_progress=False
     )
     wall = time.perf_counter() - start
+    cpu = time.process_time() - start_cpu
     cl, cd = coefficients(problem)
     if history is not None:
         t = DT_S * np.arange(1, steps + 1)
         np.savetxt(history, np.column_stack([t, cl, cd]), header="t_s CL CDi", fmt="%.8g")
     last = slice(max(0, steps - STEPS_PER_FLAP), steps)
-    return wall, float(cl[last].mean()), float(cd[last].mean())
+    return wall, cpu, float(cl[last].mean()), float(cd[last].mean())
 
 
 def main() -> None:
@@ -208,10 +218,12 @@ def main() -> None:
     args = parser.parse_args()
     logging.getLogger("pterasoftware").setLevel(logging.ERROR)
     run(2, 4, 3, args.wake)  # compile the Numba kernels before timing
-    wall, cl, cd = run(args.nc, args.ns, args.steps, args.wake, args.history)
+    load_start = os.getloadavg()[0]
+    wall, cpu, cl, cd = run(args.nc, args.ns, args.steps, args.wake, args.history)
     print(
         f"pterasoftware panels={args.nc * args.ns} steps={args.steps} wall_s={wall:.3f} "
-        f"CL_mean={cl:.5f} CDi_mean={cd:.5f}"
+        f"CL_mean={cl:.5f} CDi_mean={cd:.5f} cpu_s={cpu:.3f} "
+        f"load1_start={load_start:.2f} load1_end={os.getloadavg()[0]:.2f}"
     )
 
 
