@@ -156,3 +156,59 @@ def test_tethered_wings_never_cross_each_other(path: str) -> None:
                 or r.pair[1] == SAGITTAL_PLANE]
     # the tethered abdomen (wide swing) may graze a root trailing edge: under a millimetre
     assert all(r.depth < 1e-3 for r in sim.intersections)
+
+
+def _stroke_raised_in_flight(policy: str, raise_by: float):
+    """The lumped-vortex orbit of B (its wings pass 0.05 mm from the mid-plane at the top of
+    the stroke) flown 2 periods; at the start of the second the mean flapping angle beta.C0 is
+    raised by ``raise_by`` rad, as a controller's input would."""
+    from dataclasses import replace
+
+    from papilio.io.case import load_case
+
+    case = load_case(CASES / "yokoyama2013_periodic_no_wake.toml")
+    sim = Simulation(case.with_flaps(2))
+    # the policy after the start: the orbit's saved state belongs to the case as shipped
+    sim.case = replace(sim.case, aerodynamics=replace(sim.case.aerodynamics,
+                                                      intersections=policy))
+    changed: list[float] = []
+    calls: list[float] = []
+
+    def raise_stroke(s: Simulation) -> None:
+        calls.append(s.loop.t)
+        if len(calls) == 2:  # the second sampling instant: one period after the start
+            kin = s.case.kinematics
+            vec = kin.pack().copy()
+            vec[kin.parameter_names().index("beta.C0")] += raise_by
+            changed.append(s.loop.t)
+            s.set_joint_kinematics(kin.unpack(vec))
+
+    sim.add_sampler(raise_stroke)
+    return sim, changed
+
+
+def test_a_joint_motion_changed_in_flight_is_checked_for_crossings() -> None:
+    # a controller's input is flown without the start's check: the new motion's period is
+    # scanned when it is set; +0.05 rad of stroke takes the wings past the mid-plane at the
+    # top of the stroke, reported once with the time (after the change) and the depth
+    sim, changed = _stroke_raised_in_flight("warn", 0.05)
+    assert sim.intersections == []  # the orbit itself: clean
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = sim.run()
+    assert len(changed) == 1
+    new = [r for r in sim.intersections if r.pair[1] == SAGITTAL_PLANE]
+    assert new and all(changed[0] <= r.first_time <= changed[0] + sim.case.period for r in new)
+    assert all(r.depth > 0.0 for r in new)
+    assert sum(issubclass(w.category, IntersectionWarning) for w in caught) == len(
+        sim.intersections)
+    assert result.summary["intersections"] == [r.message() for r in sim.intersections]
+
+
+def test_a_crossing_motion_set_in_flight_stops_the_run_with_policy_error() -> None:
+    from papilio.errors import DivergenceError
+
+    sim, changed = _stroke_raised_in_flight("error", 0.05)
+    with pytest.raises(DivergenceError, match="new motion makes plates cross"):
+        sim.run()
+    assert len(changed) == 1

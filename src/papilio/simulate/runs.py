@@ -265,6 +265,10 @@ class Simulation:
         self.loop.motion = self.motion
         if not (at_current_instant and self.loop.started):
             return
+        # a controller's new joint motion was never checked: scan its coming period, and
+        # report each crossing pair once (the start's reports included)
+        known = frozenset(r.pair for r in self.intersections)
+        self.intersections += self._check_intersections(self.loop.t, known, in_flight=True)
         state = self.loop.state()
         q, qd, _ = self.loop.prescribed_state(state.t)
         p = np.asarray(self.loop.partition.prescribed, dtype=np.intp)
@@ -294,9 +298,18 @@ class Simulation:
         return boundary_layer_core_radius(b.wing_area / b.wing_tip_length, speed,
                                           c.flow.kinematic_viscosity)
 
-    def _check_intersections(self) -> list[IntersectionReport]:
-        """Scan one period of the joint motion for crossing plates (see
-        :mod:`papilio.simulate.intersection`); warn or raise as the case says."""
+    def _check_intersections(self, t0: float = 0.0,
+                             known: frozenset[tuple[str, str]] = frozenset(),
+                             in_flight: bool = False) -> list[IntersectionReport]:
+        """Scan one period of the joint motion from ``t0`` [s] for crossing plates (see
+        :mod:`papilio.simulate.intersection`); warn or raise as the case says, for pairs not
+        in ``known`` (already reported).
+
+        Before the run a crossing with policy ``"error"`` refuses the case
+        (:class:`~papilio.errors.ConfigError`); ``in_flight`` (a controller changed the joints'
+        motion during the run) it stops the run (:class:`~papilio.errors.DivergenceError`,
+        the results so far kept).
+        """
         policy = self.case.aerodynamics.intersections
         # crossing plates spoil the panel method's loads (collocation points next to the other
         # wing's vortices); the quasi-steady strips and the other models do not see each other
@@ -312,13 +325,18 @@ class Simulation:
         spheroids = [("abdomen", b.abdomen_shape,
                       np.array([-b.abdomen_shape.semi_length, 0.0, 0.0]))]
         reports = scan_intersections(self.system, self.motion, surfaces, spheroids,
-                                     0.0, self.case.period, self.case.time.steps_per_flap)
+                                     t0, self.case.period, self.case.time.steps_per_flap)
         reports += scan_intersections(
             self.system, self.motion, [(n, nodes[:, 1:]) for n, nodes in surfaces],
-            [("thorax", b.thorax_shape, np.zeros(3))], 0.0, self.case.period,
+            [("thorax", b.thorax_shape, np.zeros(3))], t0, self.case.period,
             self.case.time.steps_per_flap, pairs=False)
+        reports = [r for r in reports if r.pair not in known]
         if reports and policy == "error":
-            raise ConfigError(f"aerodynamics.intersections = 'error': {reports[0].message()}")
+            line = f"aerodynamics.intersections = 'error': {reports[0].message()}"
+            if in_flight:
+                raise DivergenceError(f"t = {t0:.6g} s: the joints' new motion makes plates "
+                                      f"cross ({line})", time=t0)
+            raise ConfigError(line)
         for r in reports:
             warnings.warn(r.message(), IntersectionWarning, stacklevel=2)
         return reports
