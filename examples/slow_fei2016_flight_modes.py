@@ -11,7 +11,7 @@ Fig. 8 sweeps the initial body angle ``beta_0`` (70°, 80°, 90°) and the rotat
 vertically; only (70°, 25°) falls.
 
 This example runs the shipped study ``cases/fei2016_flight_modes.toml`` (15 points, each ten
-strokes from rest with the panel method, free wake kept one stroke: 264 s in the last full
+strokes from rest with the panel method, free wake kept one stroke: 209 s in the last full
 documentation build, serially on a shared 2-core machine) through
 the public studies API, as ``papilio sweep cases/fei2016_flight_modes.toml --out DIR`` does,
 and draws the map with the paper's modes beside papilio's. It runs in the full documentation

@@ -17,7 +17,7 @@ This example runs the two shipped studies, ``cases/li2025_flight_performance.tom
 default quasi-steady model: lift and drag to the relative wind, strips along the span) and
 ``cases/li2025_flight_performance_wing_axes.toml`` (the paper's reading of its own model:
 Dickinson's lift coefficient normal to the wing, one element per wing), ten speeds each, as
-``papilio sweep`` does. Both took 67 s in the last full build (29 s of CPU time; a 2-core
+``papilio sweep`` does. Both took 55 s in the last full build (29 s of CPU time; a 2-core
 machine shared with other work), so it runs in the full documentation build only (``make
 docs-full``); the default build shows the figure of that build. docs/studies.md discusses the
 numbers: neither reading gives the paper's U-shaped curve, which is a fit to flight tests.

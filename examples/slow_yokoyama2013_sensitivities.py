@@ -14,7 +14,7 @@ This example runs the shipped study ``cases/yokoyama2013_sensitivities.toml`` (f
 flights of ``cases/yokoyama2013_free_flight.toml``: the panel method with a free wake on 6 x 12
 panels per wing, two prescribed flaps, release at the start of a downstroke, one free flap) as
 ``papilio sweep`` does, and plots the thoracic coordinates of the free flap (Fig. 17's form).
-The four flights took 88 s in the last full build (45 s of CPU time; a 2-core machine shared
+The four flights took 58 s in the last full build (45 s of CPU time; a 2-core machine shared
 with other work), so it runs in the full documentation build only (``make docs-full``); the
 default build shows the figure of that build. docs/studies.md discusses the result: papilio
 reproduces the direction of the baseline and the order of the four points, not the size (its
