@@ -133,7 +133,8 @@ BoolArray = NDArray[np.bool_]
 #: (docs/aerodynamics.md) stays smooth at U dt = c/6, c/12 and c/24 with 0.45 and 0.6 mean
 #: chords, not with 0.3 (rough at c/24) or 0.1-0.2 (rough at c/12); the prescribed butterfly
 #: on 4 x 8 panels diverged with 0.1, was rough with 0.3 (lift roughness 0.99 over its second
-#: flap) and smoothest with 0.6 (0.21 over its third; 0.9: 0.42).
+#: flap) and smoothest with 0.6 (0.22 over its third; 0.9 gave 0.42 in a trial that kept the
+#: whole wake).
 SHEET_CORE_CHORDS = 0.6
 #: Solves per step after the first one (each may add shedding strips).
 MAX_FLAG_ITERATIONS = 5
