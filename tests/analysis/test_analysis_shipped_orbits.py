@@ -2,7 +2,9 @@
 
 ``cases/yokoyama2013_periodic.toml``, ``cases/senda2012_periodic.toml`` (quasi-steady) and
 ``cases/yokoyama2013_periodic_no_wake.toml`` (vortex lattice, lumped-vortex model), regenerated
-by the ``papilio trim`` command in their headers, start from their saved states; one period flown
+by the ``papilio trim`` command in their headers, and ``cases/yokoyama2013_periodic_free_wake.toml``
+(vortex lattice, free wake; found by a chain of searches, docs/periodic.md, "The free-wake
+orbit"), start from their saved states; one period flown
 from there must return within the periodicity tolerances of
 :data:`papilio.analysis.periodic.STATE_SCALES` (the issue's: |d theta_t| <= 0.01 rad,
 |d y| <= 0.5 mm, |d xdot|, |d ydot| <= 0.016 m/s, |d thetadot_t| <= 0.5 rad/s). One
@@ -22,8 +24,11 @@ from papilio.analysis.periodic import periodicity_error
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
 SHIPPED = [p for p in ("yokoyama2013_periodic", "senda2012_periodic",
-                       "yokoyama2013_periodic_no_wake")
+                       "yokoyama2013_periodic_no_wake", "yokoyama2013_periodic_free_wake")
            if (CASES / f"{p}.toml").is_file()]
+#: The orbits whose recorded trim re-runs within the slow suite's budget (the free-wake orbit
+#: took a chain of searches of about an hour: it is checked by the periodicity test only).
+RETRIMMED = [p for p in SHIPPED if p != "yokoyama2013_periodic_free_wake"]
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -34,7 +39,7 @@ def test_shipped_orbit_is_periodic(name: str) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", RETRIMMED)
 def test_shipped_orbit_trim_is_reproducible(name: str) -> None:
     """Re-running the recorded trim from the source case finds the shipped orbit again."""
     from papilio.analysis.trim import find_periodic_orbit

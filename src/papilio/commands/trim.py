@@ -21,6 +21,10 @@ with the old wake, is dropped: the search starts after the case's prescribed lea
 trim record. Together: the free-wake orbit searched from the lumped-vortex one,
 ``papilio trim cases/yokoyama2013_periodic_no_wake.toml --wake free --start-from
 cases/yokoyama2013_periodic_no_wake.json ...``.
+For a free wake (a rough map, docs/periodic.md, "The free-wake orbit"): ``--fd-step`` (the
+forward-difference step, scaled units; 1-6), ``--solver newton`` (damped Gauss-Newton steps),
+``--clearance-margin-mm`` and ``--warmup-periods N`` (every flight measured after ``N``
+periods of the candidate's own wake, :mod:`papilio.analysis.warmed`).
 ``--steps-per-flap N`` trims at another time step; a trimmed quasi-steady case is re-sampled
 there (its saved body state is the start: :func:`papilio.analysis.trim.resampled`). Exit code 0
 when the orbit is periodic within ``--tolerance``, 1 when the search ended
