@@ -58,6 +58,9 @@ def test_period_map_parameters_and_state_enter(case, pmap) -> None:
     assert kin.theta_a.mean == pytest.approx(case.kinematics.theta_a.mean - 0.01, abs=1e-15)
 
 
+# CI's slow step: a process pool of workers that import the simulation (the toy system's
+# serial-equals-parallel test, tests/analysis/test_analysis_orbit_toys.py, stays in the default run)
+@pytest.mark.slow
 def test_period_map_serial_and_parallel_identical(pmap) -> None:
     rng = np.random.default_rng(3)
     pts = [(pmap.x0 + 0.1 * pmap.scales * rng.standard_normal(5),

@@ -91,6 +91,9 @@ def test_closed_loop_holds_where_the_open_loop_leaves(shipped) -> None:
     assert stop or np.max(np.abs(xo[:, 1] - theta0)) > 0.5  # it leaves
 
 
+# CI's slow step: its own design (14 flights) and a 10-flap flight; the all-input design and
+# its flights above stay in the default run
+@pytest.mark.slow
 def test_abdomen_only_controller_stabilizes_the_orbit(tmp_path: Path) -> None:
     # Yokoyama et al. 2013's conclusion that the abdomen is the likely control surface:
     # the inputs theta_a.C0, theta_a.C1 alone stabilize the linear map and hold the flight

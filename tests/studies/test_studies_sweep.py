@@ -93,6 +93,9 @@ def test_two_worker_cluster_equals_serial(tmp_path: Path) -> None:
     np.testing.assert_array_equal(on_disk["cycle_dz_up_m"].values, b["cycle_dz_up_m"])
 
 
+# CI's slow step: a CLI sweep in a subprocess (the whole import) killed and resumed; the
+# Ctrl-C resume below stays in the default run
+@pytest.mark.slow
 def test_killed_sweep_resumes_without_recomputing(tmp_path: Path) -> None:
     """SIGKILL a serial CLI sweep after its first point; --resume keeps that point's files and
     computes only the others, giving the numbers of an uninterrupted sweep."""
@@ -273,6 +276,8 @@ def test_li2025_sensitivity_study_matches_the_flyer_function(tmp_path: Path) -> 
     np.testing.assert_allclose(got, expect, rtol=1e-4, atol=1e-4)
 
 
+# CI's slow step: 36 flyer runs (the in-memory study, the reference runs and the CLI twice)
+@pytest.mark.slow
 def test_flyer_sensitivity_runs_on_the_study_runner(tmp_path: Path, capsys) -> None:
     """papilio flyer --sensitivity is an in-memory ofat study (runner flyer) on the command
     line's case: its mean lifts equal one simulate_flyer per sensitivity_point exactly (the same
