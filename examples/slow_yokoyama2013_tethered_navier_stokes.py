@@ -12,11 +12,16 @@ nodes; the paper's grid is about 37 times finer) for two flaps with 200 steps pe
 flow frame every 25 steps (every ``T/8``), as ``papilio run CASE --out DIR`` does, and puts
 the second flap's loads beside the panel method's (``cases/yokoyama2013_tethered.toml``).
 
-The two flaps took about 8 minutes on a shared 2-core machine (457 s at a load of 6,
-docs/navier_stokes.md; 486 s in the run that drew the figures below), so the example runs in
+The two flaps take minutes on a shared 2-core machine (457 s at a load of 6,
+docs/navier_stokes.md; WALL in the run that drew the figures below), so the example runs in
 the full documentation build only (``make docs-full``); the default build shows its figures.
-On this grid the Q-criterion peaks near 1e5 s^-2, the paper's isosurface level, so the views
-draw ``Q > 1e4`` s^-2 (docs/navier_stokes.md).
+That run printed, Navier-Stokes against the panel method (second flap): mean upward sensor
+force -1.92 against -1.60 mN, its peak 11.4 mN at 0.31 T against 13.5 mN at 0.29 T (the
+paper: around T/4), mean lift 1.40 against 1.72 mN, mean streamwise force 2.47 against
+1.02 mN (the separated flow's drag), lift roughness 0.092 against 0.012 of the weight (the
+grid's stair-stepping of the moving sheets). On this grid the Q-criterion peaks near 1e5
+s^-2, the paper's isosurface level, so the views draw ``Q > 1e4`` s^-2
+(docs/navier_stokes.md).
 """
 
 import contextlib
@@ -41,7 +46,8 @@ ns_case = replace(ns_case.with_time(steps_per_flap=200), vtk_every_steps=25)
 panel = run_case(load_case(root / "cases" / "yokoyama2013_tethered.toml").with_flaps(2))
 
 work = Path(tempfile.mkdtemp())
-with contextlib.redirect_stdout(io.StringIO()):      # the summary is kept in summary.json
+# the summary goes to summary.json; the solver's progress lines (stderr) are not wanted here
+with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
     execute(ns_case, work / "ns", as_json=True, quiet=True, summary_file="summary.json")
 ns_summary = json.loads((work / "ns" / "summary.json").read_text())
 ns = open_results(work / "ns" / "results.nc").load()
