@@ -12,8 +12,9 @@ nodes; the paper's grid is about 37 times finer) for two flaps with 200 steps pe
 flow frame every 25 steps (every ``T/8``), as ``papilio run CASE --out DIR`` does, and puts
 the second flap's loads beside the panel method's (``cases/yokoyama2013_tethered.toml``).
 
-The two flaps take minutes on a shared 2-core machine (457 s at a load of 6,
-docs/navier_stokes.md; WALL in the run that drew the figures below), so the example runs in
+The two flaps take 2.5 to 8 minutes on a shared 2-core machine, with its load (457 s at a
+load of 6, docs/navier_stokes.md; 145 s, the whole script 158 s, in the full build that drew
+the figures below, at a load of about 2), so the example runs in
 the full documentation build only (``make docs-full``); the default build shows its figures.
 That run printed, Navier-Stokes against the panel method (second flap): mean upward sensor
 force -1.92 against -1.60 mN, its peak 11.4 mN at 0.31 T against 13.5 mN at 0.29 T (the
