@@ -75,10 +75,13 @@ plt.show()
 
 # %%
 # The passive wing lags the prescribed angle (by up to about 2° here) under the air's and its
-# own inertia's torque about the feathering axis; the lift and the pitching moment change by
-# a few per cent. The quasi-steady model's torque about that axis is small; the case's panel
-# method (4 x 8 panels, free wake; two flaps took 77 s here) twists the wing further, to
-# -3.3..17.8° against the prescribed 0..16°. Senda et al. 2012 look at what the torsion does
-# to the free flight's stability (their Fig. 12: the flight lasts four more flaps); papilio's
-# period map takes passive wings too (:class:`papilio.analysis.periodic.PeriodMap`, the feathering
-# angle and rate joining the state).
+# own inertia's torque about the feathering axis; the lift and the pitching moment curves
+# move by a few per cent of their swing (mean lift +2%, mean pitching moment -2.3 to
+# -3.3 µN m against a swing of about ±65 µN m). The quasi-steady model's torque about that
+# axis is small: the case's panel method (4 x 8 panels, free wake, the same 200 steps per
+# flap; the two runs of two flaps took 77 s here) twists the wing further, to -3.3..17.8°
+# in the second flap against the prescribed 0..16°. Senda et al. 2012 look at what the
+# torsion does to the free flight's stability (their Fig. 12: the flight lasts four more
+# flaps); papilio's period map takes passive wings too
+# (:class:`papilio.analysis.periodic.PeriodMap`, the feathering angle and rate joining the
+# state).
