@@ -31,7 +31,10 @@ SHIPPED = [p for p in ("yokoyama2013_periodic", "senda2012_periodic",
 RETRIMMED = [p for p in SHIPPED if p != "yokoyama2013_periodic_free_wake"]
 
 
-@pytest.mark.parametrize("name", SHIPPED)
+# the free-wake orbit's period (a free wake of a full period, 5 s) in CI's slow step
+@pytest.mark.parametrize("name", [pytest.param(p, marks=pytest.mark.slow)
+                                  if p == "yokoyama2013_periodic_free_wake" else p
+                                  for p in SHIPPED])
 def test_shipped_orbit_is_periodic(name: str) -> None:
     orbit = PeriodicOrbit.load(CASES / f"{name}.toml")
     err = periodicity_error(orbit.period_map(), orbit.x0, periods=1)[0]

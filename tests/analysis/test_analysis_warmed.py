@@ -69,6 +69,9 @@ def test_the_warmed_search_finds_the_orbit_with_its_memory() -> None:
     np.testing.assert_allclose(end.state[:2], warmed.x0[:2], atol=1e-4)
 
 
+# CI's slow step: a process pool (tests/analysis/test_analysis_orbit_toys.py's serial-equals-
+# parallel test stays in the default run)
+@pytest.mark.slow
 def test_warmed_serial_and_parallel_identical() -> None:
     g = WarmedMap(TOY, 2)
     pts = [(np.array([0.7 + 0.01 * k, 0.0, 0.0]), np.array([0.001 * k])) for k in range(3)]
