@@ -16,8 +16,8 @@ differentiated by central differences (ten one-period flights,
 :func:`papilio.analysis.floquet.monodromy`; ``papilio stability`` does the same with a step
 study and more), and the orbit flown four periods from its start and from a start perturbed
 by 0.1 state scale along the leading mode. One period takes well under a second, the whole
-example about ten seconds. papilio has no free-wake orbit of B (docs/periodic.md says what
-was tried), so only Senda et al.'s second number has a counterpart here.
+example about ten seconds. The free-wake orbit, Senda et al.'s first number's counterpart,
+is in the slow example "The free-wake periodic orbit of B and its Floquet multipliers".
 """
 
 import warnings
@@ -102,7 +102,7 @@ for ax, lim in zip(axes, (18.5, 1.3), strict=True):
     ax.set(xlim=(-lim, lim), ylim=(-lim, lim), aspect="equal", xlabel=r"Re $\lambda$",
            ylabel=r"Im $\lambda$")
 axes[0].text(0.02, 0.98, f"largest |λ|: papilio {modes.max_abs:.2f}\nSenda et al. 2012: "
-             "17.0 (no wake),\n8.6 (free wake; papilio: no orbit)",
+             "17.0 (no wake),\n8.6 (free wake; papilio: 5.06)",
              transform=axes[0].transAxes, va="top", fontsize="small")
 axes[0].legend(fontsize="small", loc="lower left")
 fig.suptitle("Floquet multipliers (cf. Senda et al. 2012 Sec. 5.2)", fontsize="medium")
