@@ -362,20 +362,6 @@ class _Problem:
             memory["z"], memory["r"] = z.copy(), r.copy()
             return np.concatenate([self.weights * r, c])
 
-        def clearance_row(z: FloatArray) -> FloatArray:
-            c0 = self.clearance_residual(z)
-            if c0.size == 0:
-                return np.empty((0, self.n))
-            row = np.zeros((1, self.n))
-            k = len(self.free)
-            for j in range(k, self.n):  # the states do not move the wings
-                e = np.zeros(self.n)
-                e[j] = self.h
-                if self.crosses(z + e):
-                    e = -e
-                row[0, j] = (self.clearance_residual(z + e)[0] - c0[0]) / e[j]
-            return row
-
         def jac(z: FloatArray) -> FloatArray:
             if memory["J"] is None or memory["since"] + 1 >= self.refresh:
                 r, jr, _, e = self.jacobian(z)
@@ -391,7 +377,7 @@ class _Problem:
                 raise _Converged
             if self.counter["iterations"] >= self.counter["max_iterations"]:
                 raise _Converged
-            return np.vstack([self.weights[:, None] * jr, clearance_row(z)])
+            return np.vstack([self.weights[:, None] * jr, self._clearance_row(z)])
 
         self.counter["max_iterations"] = self.counter["iterations"] + max_iterations
         try:
