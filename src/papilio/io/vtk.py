@@ -913,6 +913,35 @@ def read_vtk_xml(path: str | os.PathLike[str]) -> dict[str, Any]:
     return out
 
 
+def image_point_array(frame: Mapping[str, Any], name: str) -> NDArray[Any]:
+    """A point-data array of an ImageData frame on its grid: the inverse of
+    :func:`image_data_xml`'s layout (VTK's order, x fastest).
+
+    Parameters
+    ----------
+    frame
+        :func:`read_vtk_xml` of a ``.vti`` file.
+    name
+        The point-data array.
+
+    Returns
+    -------
+    ndarray
+        Shape ``(nx, ny, nz)`` for scalars, ``(nx, ny, nz, k)`` for ``k`` components.
+
+    Raises
+    ------
+    KeyError
+        If the frame has no point data ``name``.
+    """
+    ext = np.asarray(frame["extent"], dtype=int)
+    nx, ny, nz = ext[1] - ext[0] + 1, ext[3] - ext[2] + 1, ext[5] - ext[4] + 1
+    flat = np.asarray(frame["point_data"][name])
+    k = flat.shape[1] if flat.ndim > 1 else 1
+    grid = flat.reshape(nz, ny, nx, k).transpose(2, 1, 0, 3)
+    return grid[..., 0] if flat.ndim == 1 else grid
+
+
 def read_pvd(path: str | os.PathLike[str]) -> list[PvdEntry]:
     """Read the entries of a ``.pvd`` collection.
 

@@ -60,12 +60,11 @@ def grid_scalar(frame: dict[str, Any], name: str
     KeyError
         If the frame has no point data ``name``.
     """
-    ext = np.asarray(frame["extent"], dtype=int)
-    shape = (ext[1] - ext[0] + 1, ext[3] - ext[2] + 1, ext[5] - ext[4] + 1)
-    flat = np.asarray(frame["point_data"][name], dtype=float)
-    # VTK's order: x fastest, then y, then z
-    values = flat.reshape(shape[2], shape[1], shape[0]).transpose(2, 1, 0)
-    coords = [frame["origin"][i] + frame["spacing"][i] * np.arange(shape[i]) for i in range(3)]
+    from papilio.io.vtk import image_point_array
+
+    values = np.asarray(image_point_array(frame, name), dtype=float)
+    coords = [frame["origin"][i] + frame["spacing"][i] * np.arange(values.shape[i])
+              for i in range(3)]
     return values, coords
 
 
