@@ -20,7 +20,7 @@ from papilio.errors import ConfigError
 from papilio.io.case import case_from_mapping
 from papilio.io.vtk import VtkSeriesWriter, read_pvd
 from papilio.simulate import NullAerodynamics, Simulation
-from papilio.simulate.checkpoint import SimulationState, case_identity
+from papilio.simulate.checkpoint import SimulationState, case_identity, same_key_value
 
 
 def _mapping(**aero) -> dict:
@@ -42,9 +42,10 @@ def saved() -> SimulationState:
     (lambda m: m["flow"].update(kinematic_viscosity_m2_s=1.5e-5), "flow.kinematic_viscosity"),
     (lambda m: m["aerodynamics"].update(wake_eddy_viscosity_factor=50.0),
      "aerodynamics.wake_eddy_viscosity_factor"),
-    # a change far below repr()'s printed digits of a derived quantity: a 1e-10 relative
-    # change of the thorax mass changes the bodies' masses and inertias
-    (lambda m: m["animal"].update(morphology={"thorax": {"mass_kg": 8.28e-5 * (1 + 1e-10)}}),
+    # a change far below repr()'s printed digits of a derived quantity but above round-off
+    # (FLOAT_KEY_RTOL): a 1e-8 relative change of the thorax mass changes the bodies' masses
+    # and inertias
+    (lambda m: m["animal"].update(morphology={"thorax": {"mass_kg": 8.28e-5 * (1 + 1e-8)}}),
      "butterfly.thorax.mass"),
     (lambda m: m.update(output={"record_every": 2}), "record_every"),
 ])
@@ -67,6 +68,29 @@ def test_identity_keeps_floats_exactly() -> None:
     assert a["sha256"] != b["sha256"]
     differ = sorted(k for k in a["keys"] if a["keys"][k] != b["keys"].get(k))
     assert "butterfly.thorax.mass" in differ
+
+
+def test_round_off_in_derived_keys_may_resume(saved) -> None:
+    """Another NumPy or CPU rounds a preset's derived numbers differently in the last digits
+    (measured: 3e-13 relative in a wing's inertia between two installs); such a saved state
+    must still load, and a real change (above) must not."""
+    m = _mapping()
+    m["animal"]["morphology"] = {"thorax": {"mass_kg": 8.28e-5 * (1 + 1e-13)}}
+    case = case_from_mapping(m)
+    a, b = saved.case["keys"], case_identity(case)["keys"]
+    assert a["butterfly.thorax.mass"] != b["butterfly.thorax.mass"]  # the keys do differ
+    assert all(same_key_value(a[k], b[k]) for k in a)
+    sim = Simulation.from_state(case, saved)
+    assert sim.state().time == saved.time
+
+
+def test_same_key_value_compares_numbers_to_round_off_only() -> None:
+    assert same_key_value([0.2800000000000006, 2.0], [0.2799999999999997, 2.0])
+    assert not same_key_value([0.28, 2.0], [0.28 * (1 + 1e-9), 2.0])
+    assert not same_key_value([1.0, 2.0], [[1.0], 2.0])  # another shape
+    assert not same_key_value([1.0, 2.0], [1.0, 2.0, 3.0])
+    assert not same_key_value("rk4", "rk2")
+    assert same_key_value(0.0, 0.0) and not same_key_value(0.0, 1e-300)
 
 
 def test_more_flaps_and_other_labels_may_resume(saved) -> None:

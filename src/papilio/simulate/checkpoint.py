@@ -106,8 +106,8 @@ def _is_field_default(case: Case, path: str) -> bool:
 def case_identity(case: Case) -> dict[str, Any]:
     """What a saved state must share with the case it is resumed with.
 
-    Every field of the validated case (:func:`papilio.simulate.config.case_tree`, floats
-    exactly) except :data:`RESUMABLE_CHANGES`, and the papilio version that wrote it.
+    Every field of the validated case (:func:`papilio.simulate.config.case_tree`; floats
+    compared to round-off, :data:`FLOAT_KEY_RTOL`) except :data:`RESUMABLE_CHANGES`, and the papilio version that wrote it.
 
     Parameters
     ----------
@@ -126,6 +126,59 @@ def case_identity(case: Case) -> dict[str, Any]:
     text = json.dumps(keys, sort_keys=True, separators=(",", ":"))
     return {"papilio_version": __version__,
             "sha256": hashlib.sha256(text.encode()).hexdigest(), "keys": keys}
+
+
+#: Relative tolerance of a float key in :meth:`SimulationState.check_case`, relative to the
+#: largest magnitude in that key's value. Derived keys (a preset's planform coefficients, a
+#: body's inertia) are computed at load, and another NumPy or CPU rounds them differently in
+#: the last digits (up to ~3e-13 relative measured between two installs); a number typed into a
+#: case file is never changed that little on purpose.
+FLOAT_KEY_RTOL = 1e-10
+
+
+def _numbers(value: Any) -> list[float] | None:
+    """The value's numbers in order if it is a number or a (nested) list of numbers."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int | float):
+        return [float(value)]
+    if isinstance(value, list):
+        out: list[float] = []
+        for v in value:
+            n = _numbers(v)
+            if n is None:
+                return None
+            out.extend(n)
+        return out
+    return None
+
+
+def _nesting(value: Any) -> Any:
+    """The list structure of a value (its numbers replaced by None)."""
+    return [_nesting(v) for v in value] if isinstance(value, list) else None
+
+
+def same_key_value(old: Any, new: Any) -> bool:
+    """Whether a saved case key's value and the case's agree (floats to round-off).
+
+    Parameters
+    ----------
+    old, new
+        JSON values of one key path (:func:`case_identity`).
+
+    Returns
+    -------
+    bool
+        True if equal, or both numbers / lists of numbers of one shape whose differences are
+        within :data:`FLOAT_KEY_RTOL` of the value's largest magnitude.
+    """
+    if old == new:
+        return True
+    a, b = _numbers(old), _numbers(new)
+    if a is None or b is None or _nesting(old) != _nesting(new):
+        return False
+    scale = max(max(map(abs, a), default=0.0), max(map(abs, b), default=0.0))
+    return all(abs(x - y) <= FLOAT_KEY_RTOL * scale for x, y in zip(a, b, strict=True))
 
 
 def _short(value: Any) -> str:
@@ -217,7 +270,7 @@ class SimulationState:
                 # if the case keeps that key's default
                 if not _is_field_default(case, k):
                     parts.append(f"{k} = {_short(new[k])} in the case, not in the checkpoint")
-            elif old[k] != new[k]:
+            elif not same_key_value(old[k], new[k]):
                 parts.append(f"{k} = {_short(old[k])} in the checkpoint, {_short(new[k])} in "
                              "the case")
         if aero is not None and type(aero).__name__ != self.aero_model:
