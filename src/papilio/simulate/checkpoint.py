@@ -107,7 +107,8 @@ def case_identity(case: Case) -> dict[str, Any]:
     """What a saved state must share with the case it is resumed with.
 
     Every field of the validated case (:func:`papilio.simulate.config.case_tree`; floats
-    compared to round-off, :data:`FLOAT_KEY_RTOL`) except :data:`RESUMABLE_CHANGES`, and the papilio version that wrote it.
+    compared to round-off, :data:`FLOAT_KEY_RTOL`) except :data:`RESUMABLE_CHANGES`, and the
+    papilio version that wrote it.
 
     Parameters
     ----------
