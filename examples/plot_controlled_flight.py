@@ -3,26 +3,31 @@ A butterfly held on its periodic orbit by feedback (Senda et al. 2012, Sec. 6, F
 =======================================================================================
 
 Senda et al. 2012 close their study with a sampled-data regulator: the periodic flapping
-flight is sampled once per flapping period, the body state ``x_k`` (height, pitch and the
-three rates) is compared with the periodic orbit's, and the Fourier parameters of the joint
-trajectories for the next period are changed by ``du_k = -K (x_k - x_ref)``, ``K`` the
-discrete LQR of the once-per-period map linearized about the orbit.
+flight is sampled at fixed instants of the flapping period, the body state ``x_k`` (height,
+pitch and the three rates) is compared with the periodic orbit's, and the Fourier parameters
+of the joint trajectories until the next instant are changed by ``du_k = -K_k (x_k -
+x_ref,k)``, ``K_k`` the discrete LQR of the sampled map linearized about the orbit.
 
 The shipped case ``cases/yokoyama2013_controlled.toml`` is that controller (all eight joint
-inputs: the mean and first harmonic of the abdomen, flapping, lead-lag and feathering angles)
-for the periodic orbit of Parantica sita B, ``cases/yokoyama2013_periodic.toml`` (quasi-steady
-aerodynamics, 800 steps per flap), designed by::
+inputs: the mean and first harmonic of the abdomen, flapping, lead-lag and feathering angles;
+sampled at each period start and at mid-period) for the free-wake periodic orbit of
+Parantica sita B, ``cases/yokoyama2013_periodic_free_wake.toml`` (vortex lattice, 4 x 8 panels
+per wing, the free wake kept two periods, flown from the orbit's saved state with its own
+wake), designed by::
 
-    papilio control cases/yokoyama2013_periodic.toml --out cases --inputs all \\
-        --name yokoyama2013_controlled
+    papilio control cases/yokoyama2013_periodic_free_wake.toml --out cases --inputs all \\
+        --name yokoyama2013_controlled --samples-per-period 2 --state-step 1 \\
+        --parameter-step 0.02
+
+(the free wake's once-per-period map is rough at small scales, so its Jacobians are taken by
+differences of the size the controller acts at; ``docs/control.md``).
 
 Here both flights start from the orbit with the thorax pitched up by 0.05 rad: with the
 controller, and with the joints left on the orbit's motion (open loop). The orbit is unstable
-(largest multiplier 1.69, an oscillatory pitch divergence), so the open loop leaves it: 0.4 rad
-off after four flaps, 2.7 rad (a somersault) by the eighth; the controlled butterfly is back
-within 0.002 rad of the orbit after two flaps, with joint parameters changed by at most 0.015
-rad. ``make demo`` flies the same pair
-and writes the figure of Senda et al. 2012 Fig. 13.
+(largest multiplier about -3.4 to -5, a pitch divergence alternating in sign each period), so
+the open loop leaves it within a few flaps and somersaults; the controlled butterfly stays
+within about 0.015 rad of the orbit's pitch at the period starts. ``make demo`` flies the same
+pair for ten flaps and writes the figure of Senda et al. 2012 Fig. 13 and an animation.
 """
 
 from dataclasses import replace
@@ -59,7 +64,7 @@ def fly(c):
 
 t_c, th_c, samples_c, stop_c, sim_c = fly(start)
 t_o, th_o, samples_o, stop_o, _ = fly(replace(start, control=ControlConfig()))
-theta_ref = float(sim_c.controller.gains.x_ref[1])
+theta_ref = float(sim_c.controller.gains.x_ref[1])  # the orbit's pitch at the period starts
 print("with control   :", stop_c, "; theta_t - orbit at the flap starts [rad]:",
       np.round(samples_c[:, 1] - theta_ref, 4).tolist())
 print("without control:", stop_o, "; theta_t - orbit at the flap starts [rad]:",
@@ -68,7 +73,7 @@ print("largest input change [rad]:", round(sim_c.controller.summary()["max_abs_d
 
 # %%
 # The thorax pitch through the flight. Within each period the thorax pitches from about 0 to
-# 100 deg and back (the orbit's own motion); the dots are the sampling instants, where the
+# 90 deg and back (the orbit's own motion); the dots are the sampling instants, where the
 # controller compares the state with the orbit's (dotted line) and sets the next period's
 # joint motion.
 fig, ax = plt.subplots(figsize=(7, 3.5), constrained_layout=True)

@@ -49,6 +49,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                    help="sampling instants per flapping period: 1 (t_k = kT, default) or 2"
                         " (also at mid-period)")
     add_dask_options(p, "parallel flights")
+    p.add_argument("--state-step", type=float, default=None, metavar="H",
+                   help="central-difference step of the states for A, in state scales "
+                        "(default 0.1; a free wake's rough map wants about 1)")
+    p.add_argument("--parameter-step", type=float, default=None, metavar="RAD",
+                   help="central-difference step of the inputs for B [rad] (default 2e-3; "
+                        "a free wake's rough map wants about 0.02)")
     p.add_argument("--json", action="store_true", help="print the design as one JSON object")
     p.set_defaults(handler=main)
 
@@ -60,7 +66,8 @@ def main(args: argparse.Namespace) -> int:
     ----------
     args
         Parsed command line (``orbit``, ``out``, ``inputs``, ``stability``, ``name``,
-        ``samples_per_period``, ``workers``, ``scheduler``, ``json``).
+        ``samples_per_period``, ``state_step``, ``parameter_step``, ``workers``,
+        ``scheduler``, ``json``).
 
     Returns
     -------
@@ -73,7 +80,9 @@ def main(args: argparse.Namespace) -> int:
     inputs = args.inputs or PeriodicOrbit.load(args.orbit).case.control.inputs
     design = design_from_orbit(args.orbit, inputs=inputs, workers=args.workers,
                                scheduler=args.scheduler, stability=args.stability,
-                               samples_per_period=args.samples_per_period)
+                               samples_per_period=args.samples_per_period,
+                               state_step=args.state_step,
+                               parameter_step=args.parameter_step)
     files = write_controlled(design, Path(args.out), inputs, args.name)
     out = {**design.summary(), "inputs": inputs,
            "files": {k: str(v) for k, v in files.items()}}

@@ -1,18 +1,15 @@
 """``papilio demo --out DIR``: controlled free flight of Parantica sita B, the open loop beside it.
 
 The controlled demo (when ``cases/yokoyama2013_controlled.toml`` and its gains file are there):
-the shipped periodic orbit of individual B (``cases/yokoyama2013_periodic.toml``, flown from
-its saved state: no trim at demo time) perturbed by ``theta_t + 0.05 rad`` at the start, flown
-``DEMO_CONTROLLED_FLAPS`` flaps under the sampled-data LQR of Senda et al. 2012 §6
-(:mod:`papilio.control`, gains shipped beside the case), and the same start flown without
-control (:class:`ControlComparison`). The shipped orbit is a quasi-steady one (the
-free-wake lattice orbit has not been found: docs/periodic.md), so this demo has no wake: the
-animation, flow plane and smoke wire of :class:`DemoExtras` are written for lattice cases
-only. Writes what ``papilio run``
-writes for the controlled flight plus ``DIR/open_loop/results.nc`` and
-``DIR/with_without_control.png`` (Senda et al. 2012 Fig. 13: x, z, theta_t with and without
-control); the summary says how far theta_t stayed from the orbit at the sampling instants,
-with and without control.
+the shipped free-wake periodic orbit of individual B (``cases/yokoyama2013_periodic_free_wake.
+toml``: vortex lattice, 4 x 8 panels per wing, the free wake kept two periods; flown from its
+saved state, wake included: no trim at demo time) perturbed by ``theta_t + 0.05 rad`` at the
+start, flown ``DEMO_CONTROLLED_FLAPS`` flaps under the sampled-data LQR of Senda et al. 2012 §6
+(:mod:`papilio.control`, sampled twice per period, gains shipped beside the case), and the same
+start flown without control (:class:`ControlComparison`). Writes what ``papilio run`` writes
+for the controlled flight plus ``DIR/open_loop/results.nc`` and ``DIR/with_without_control.png``
+(Senda et al. 2012 Fig. 13: x, z, theta_t with and without control); the summary says how far
+theta_t stayed from the orbit at the sampling instants, with and without control.
 
 Without the controlled case (an installation without the cases folder): Yokoyama et al.
 2013 Sec. IV, two prescribed flaps (thorax on the documented default trajectory, the
@@ -338,20 +335,27 @@ class ControlComparison:
         files.append(str(path))
         closed = sim.result().dataset
         names = ctl.gains.state_names
-        theta_ref = float(ctl.gains.x_ref[names.index("theta_t")])
+        # the orbit's pitch at each sampling phase (period start; with two samples per period
+        # also mid-period), and each sample's phase
+        phases = ctl.gains.samples_per_period
+        refs = [float(ctl.gains.reference(j)[1][names.index("theta_t")]) for j in range(phases)]
         times = [t for t, _, _ in ctl.log]
         files.append(str(plot_with_and_without_control(
-            closed, self.open_ds, out / "with_without_control.png", theta_ref=theta_ref,
+            closed, self.open_ds, out / "with_without_control.png", theta_ref=refs,
             sample_times=times, title="Parantica sita B: with and without the sampled-data "
                                       "LQR (Senda et al. 2012 Fig. 13)")))
         s = ctl.summary()
         self.summary["closed_loop_max_abs_theta_t_deviation_rad"] = s.get(
             "max_abs_theta_t_deviation_rad")
+        # after the first five flaps (issue 15's "back within 0.02 rad after 5 flaps")
+        late = s.get("theta_t_deviation_rad", [])[5 * phases:]
+        self.summary["closed_loop_max_abs_theta_t_deviation_after_5_flaps_rad"] = (
+            float(np.max(np.abs(late))) if late else None)
         t = np.asarray(self.open_ds["time"].values, dtype=float)
         th = np.asarray(generalized(self.open_ds, "q").values, dtype=float)[:, 4]
         period = sim.case.period
-        dev = [float(th[int(np.argmin(np.abs(t - tk)))] - theta_ref) for tk in times
-               if tk <= t[-1] + 1e-9 * period]
+        dev = [float(th[int(np.argmin(np.abs(t - tk)))] - refs[k % phases])
+               for k, tk in enumerate(times) if tk <= t[-1] + 1e-9 * period]
         self.summary["open_loop_theta_t_deviation_rad"] = dev
         self.summary["open_loop_max_abs_theta_t_deviation_rad"] = (
             float(np.max(np.abs(dev))) if dev else None)

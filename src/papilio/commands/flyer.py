@@ -3,7 +3,7 @@
 Usage::
 
     papilio flyer [CASE.toml] [--aero quasi_steady|vlm] [--wake free|rigid|none]
-                  [--leading-edge attached|normal|separated|lesp]
+                  [--leading-edge attached|normal|separated|lesp|shedding]
                   [--force-axes wind|wing] [--elements strips|centroid]
                   [--no-pitch-rate] [--heave M]
                   [--cycles N] [--steps-per-cycle N] [--sensitivity] [--json] [--out DIR]

@@ -76,6 +76,10 @@ class ControlDesign:
         One-period flights flown for the design.
     orbit
         The :class:`papilio.analysis.orbit.PeriodicOrbit`.
+    state_step
+        Central-difference step of the states [state scales].
+    parameter_step
+        Central-difference step of the inputs [rad].
     """
 
     gains: LqrGains
@@ -84,6 +88,8 @@ class ControlDesign:
     a_source: str
     flights: int
     orbit: Any
+    state_step: float = STATE_STEP
+    parameter_step: float = DEFAULT_PARAMETER_STEP
 
     def summary(self) -> dict[str, Any]:
         """``{"gain", "closed_loop_multipliers", "max_abs", ...}`` (JSON-ready).
@@ -108,6 +114,8 @@ class ControlDesign:
             "A_source": self.a_source,
             "flights": self.flights,
             "samples_per_period": self.gains.samples_per_period,
+            "state_step": self.state_step,
+            "parameter_step_rad": self.parameter_step,
             **({"mid_period_gain": self.gains.mid_period.gain.tolist()}
                if self.gains.mid_period is not None else {}),
         }
@@ -165,7 +173,8 @@ def _mid_state(flight: Any, period: float) -> FloatArray:
 
 def design_from_orbit(where: str | Path, inputs: str = "all", workers: int | None = None,
                       scheduler: str | None = None, stability: str | Path | None = None,
-                      samples_per_period: int = 1) -> ControlDesign:
+                      samples_per_period: int = 1, state_step: float | None = None,
+                      parameter_step: float | None = None) -> ControlDesign:
     """Design the LQR of the orbit in ``where`` (module notes).
 
     Parameters
@@ -182,6 +191,14 @@ def design_from_orbit(where: str | Path, inputs: str = "all", workers: int | Non
         computed with two samples per period).
     samples_per_period
         1 (at the period starts) or 2 (also at mid-period; module notes).
+    state_step
+        Central-difference step of the states for ``A``, in state scales (default
+        :data:`STATE_STEP`).
+    parameter_step
+        Central-difference step of the inputs for ``B`` [rad] (default
+        :data:`papilio.control.lqr.DEFAULT_PARAMETER_STEP`). The free wake's map is rough at
+        the periodicity tolerances' scale (docs/periodic.md): its slopes want steps of about
+        the controller's own inputs (0.02 rad) and states (1 scale), not round-off-sized ones.
 
     Raises
     ------
@@ -198,6 +215,14 @@ def design_from_orbit(where: str | Path, inputs: str = "all", workers: int | Non
     from papilio.analysis.flights import FlightPool
     from papilio.analysis.orbit import PeriodicOrbit
 
+    hx_scale = STATE_STEP if state_step is None else float(state_step)
+    hp_rad = DEFAULT_PARAMETER_STEP if parameter_step is None else float(parameter_step)
+    if not (np.isfinite(hx_scale) and hx_scale > 0):
+        raise ConfigError(f"--state-step {state_step!r}: must be a positive number of state "
+                          "scales")
+    if not (np.isfinite(hp_rad) and hp_rad > 0):
+        raise ConfigError(f"--parameter-step {parameter_step!r}: must be a positive angle "
+                          "[rad]")
     if samples_per_period not in (1, 2):
         raise ConfigError(f"--samples-per-period {samples_per_period!r}: must be 1 or 2")
     orbit = PeriodicOrbit.load(where)
@@ -248,8 +273,8 @@ def design_from_orbit(where: str | Path, inputs: str = "all", workers: int | Non
                 mids.extend(_mid_state(f, case.period) for f in flights)
             return [f.state for f in flights]
 
-        hp = np.full(p0.size, DEFAULT_PARAMETER_STEP)
-        hx = STATE_STEP * s
+        hp = np.full(p0.size, hp_rad)
+        hx = hx_scale * s
         a_fd, b = jacobians(many, x0, p0, None if a is not None else hx, hp)
         x_mid = _mid_state(fly([(x0, p0)])[0], case.period) if twice else None
     a = a if a is not None else a_fd
@@ -274,9 +299,11 @@ def design_from_orbit(where: str | Path, inputs: str = "all", workers: int | Non
         k0 = d.gain
     gains = LqrGains(pmap.state_names, names, k0, x0, p0, q, r, a, b,
                      max_input=c.max_input, samples_per_period=samples_per_period,
-                     mid_period=mid)
+                     mid_period=mid, design_steps={"state_step": hx_scale,
+                                                   "parameter_step_rad": hp_rad})
     return ControlDesign(gains=gains, design=d, open_loop_multipliers=np.linalg.eigvals(a),
-                         a_source=a_source, flights=counter["flights"], orbit=orbit)
+                         a_source=a_source, flights=counter["flights"], orbit=orbit,
+                         state_step=hx_scale, parameter_step=hp_rad)
 
 
 def write_controlled(design: ControlDesign, out: str | Path, inputs: str,
@@ -341,6 +368,10 @@ def write_controlled(design: ControlDesign, out: str | Path, inputs: str,
               f"# Regenerate: papilio control {src} --out {out} --inputs {inputs} "
               f"--name {name}"
               + (f" --samples-per-period {g.samples_per_period}"
-                 if g.samples_per_period != 1 else "") + "\n")
+                 if g.samples_per_period != 1 else "")
+              + (f" --state-step {design.state_step:g}"
+                 if design.state_step != STATE_STEP else "")
+              + (f" --parameter-step {design.parameter_step:g}"
+                 if design.parameter_step != DEFAULT_PARAMETER_STEP else "") + "\n")
     atomic_write_text(case_path, header + tomli_w.dumps(data))
     return {"gains": gains_path, "case": case_path}

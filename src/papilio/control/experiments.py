@@ -191,9 +191,13 @@ def run_experiments(case_path: str | Path, out: str | Path, flaps: int = 20,
                               **_pair(replace(case, perturbation=p), flaps, theta_ref)}
     if "abdomen" in only:
         orbit = Path(case.free_flight.initial_state or "").parent
-        # sampled as the case's own controller (once or twice per period)
+        # sampled as the case's own controller (once or twice per period), its Jacobians by
+        # the same difference steps
+        steps = gains.design_steps
         design = design_from_orbit(case_path, inputs="abdomen", workers=workers,
-                                   samples_per_period=gains.samples_per_period)
+                                   samples_per_period=gains.samples_per_period,
+                                   state_step=steps.get("state_step"),
+                                   parameter_step=steps.get("parameter_step_rad"))
         files = write_controlled(design, out / "abdomen", "abdomen")
         ab = load_case(files["case"])
         res["abdomen"] = {"closed_loop_multipliers": design.summary()["closed_loop_multipliers"],

@@ -49,7 +49,7 @@ import json
 import math
 import os
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -390,6 +390,11 @@ class LqrGains:
         With 2 samples per period: the half-period instant's gain, reference state and
         half-period maps (:class:`MidPeriodGains`); ``gain``, ``x_ref`` are then the period
         start's and ``a``, ``b`` the whole period's.
+    design_steps
+        The central-difference steps ``a`` and ``b`` were computed with: ``{"state_step":
+        state scales, "parameter_step_rad": rad}`` (empty: not recorded, the defaults of
+        :mod:`papilio.control.design`); a redesign of the same orbit (the abdomen-only one of
+        :mod:`papilio.control.experiments`) uses them.
     """
 
     state_names: tuple[str, ...]
@@ -404,6 +409,7 @@ class LqrGains:
     max_input: float = DEFAULT_MAX_INPUT
     samples_per_period: int = 1
     mid_period: MidPeriodGains | None = None
+    design_steps: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         n, m = len(self.state_names), len(self.input_names)
@@ -492,6 +498,7 @@ class LqrGains:
             "closed_loop_multipliers": [[float(z.real), float(z.imag)]
                                         for z in self.closed_loop_multipliers],
             **({"mid_period": self.mid_period.to_dict()} if self.mid_period else {}),
+            **({"design_steps": dict(self.design_steps)} if self.design_steps else {}),
         }
 
     def save(self, path: str | os.PathLike[str]) -> Path:
@@ -553,6 +560,7 @@ class LqrGains:
                 a=np.array(d["A"], dtype=float), b=np.array(d["B"], dtype=float),
                 max_input=float(d.get("max_input_rad", DEFAULT_MAX_INPUT)),
                 samples_per_period=int(d.get("samples_per_period", 1)), mid_period=mid,
+                design_steps={str(k): float(v) for k, v in d.get("design_steps", {}).items()},
             )
         except (KeyError, TypeError, ValueError) as err:
             raise ConfigError(f"control.gains = {str(p)!r}: missing or bad field "

@@ -23,7 +23,7 @@ from papilio.viz.canvas import save_png
 
 
 def plot_with_and_without_control(closed: Any, open_loop: Any, path: str | os.PathLike[str],
-                                  theta_ref: float | None = None,
+                                  theta_ref: float | Sequence[float] | None = None,
                                   sample_times: Sequence[float] = (),
                                   title: str = "") -> Path:
     """Senda et al. 2012 Fig. 13: x, z, theta_t with (solid) and without (dashed) control.
@@ -35,7 +35,9 @@ def plot_with_and_without_control(closed: Any, open_loop: Any, path: str | os.Pa
     path
         Output PNG.
     theta_ref
-        The orbit's ``theta_t`` at the sampling instants [rad] (drawn dotted).
+        The orbit's ``theta_t`` at the sampling instants [rad] (drawn dotted): one value, or
+        one per sampling phase (two samples per period: the period start's and the
+        mid-period's).
     sample_times
         The sampling instants [s] (marked on the controlled ``theta_t``); the first is the
         start of the free flight, the time origin of the plot (default: the release,
@@ -66,9 +68,13 @@ def plot_with_and_without_control(closed: Any, open_loop: Any, path: str | os.Pa
             ax.plot(t, scale * (q[:, j] - ref), style, color="C0" if style == "-" else "C3",
                     lw=1.2, label=label)
             ax.set_ylabel(ylabel)
-    if theta_ref is not None:
-        axs[2].axhline(math.degrees(theta_ref), color="0.4", lw=0.8, ls=":",
-                       label="orbit at the sampling instants")
+    refs = ([] if theta_ref is None else [float(theta_ref)]
+            if isinstance(theta_ref, int | float) else [float(v) for v in theta_ref])
+    names = (["orbit at the sampling instants"] if len(refs) == 1 else
+             ["orbit at the period starts", "orbit at mid-period"][:len(refs)]
+             + [f"orbit at sampling phase {j}" for j in range(2, len(refs))])
+    for ref, name, ls in zip(refs, names, (":", "-.", "--"), strict=False):
+        axs[2].axhline(math.degrees(ref), color="0.4", lw=0.8, ls=ls, label=name)
     if len(sample_times):
         t = np.asarray(closed["time"].values, dtype=float)
         th = np.asarray(generalized(closed, "q").values, dtype=float)[:, 4]
