@@ -242,8 +242,8 @@ def _seeded_sqrt(x: float) -> float:
     return n + (x - n * n) * h
 
 
-def _lattice_kernel(work: type, chunk: int, tiny: float, row_sums: bool, doc: str):  # noqa: ANN202
-    """Compile the lattice kernel for one working precision (one source, two kernels).
+def _chunk_body(work: type, chunk: int, tiny: float, row_sums: bool):  # noqa: ANN202
+    """The lattice kernels' work on one chunk of targets, in one working precision.
 
     Parameters
     ----------
@@ -251,19 +251,22 @@ def _lattice_kernel(work: type, chunk: int, tiny: float, row_sums: bool, doc: st
         ``np.float64`` or ``np.float32``: the type of the per-segment arithmetic (the
         target-to-node distances, the strengths, the core radius and the segment sums).
     chunk
-        Targets per chunk (a compile-time constant, so the inner loops vectorize).
+        Most targets per chunk (a compile-time constant, so the inner loops vectorize).
     tiny
         Guard added to the kernel's denominator (:data:`_TINY`, :data:`_TINY32`).
     row_sums
         Sum each node row's segments in ``work`` and add the row to a float64 total
         (float32); ``False``: every segment straight into the total (float64).
-    doc
-        The kernel's docstring.
 
     Returns
     -------
     numba.core.registry.CPUDispatcher
-        The kernel, with the signature and behaviour of :func:`lattice_velocities`.
+        ``body(targets, m0, n_here, nodes, span_strengths, chord_strengths,
+        row_core_radius_sq, floor_sq, out)``, inlined into its callers: adds the velocity at
+        targets ``m0 .. m0 + n_here - 1`` (``n_here <= chunk``) to the same columns of ``out``,
+        each segment with the squared core ``max(row_core_radius_sq[row], floor_sq)`` [m^2]
+        (``floor_sq = 0`` leaves the rows' own cores). Arrays as in
+        :func:`lattice_velocities`.
 
     Notes
     -----
@@ -275,77 +278,104 @@ def _lattice_kernel(work: type, chunk: int, tiny: float, row_sums: bool, doc: st
     # float32, where the float64 square root it always had is kept
     seeded = work is np.float64
 
-    def kernel(targets, nodes, span_strengths, chord_strengths, row_core_radius_sq,  # noqa: ANN001
-               out) -> None:  # noqa: ANN001
+    def body(targets, m0, n_here, nodes, span_strengths, chord_strengths,  # noqa: ANN001
+             row_core_radius_sq, floor_sq, out) -> None:  # noqa: ANN001
         n_rows = nodes.shape[1]
         n_cols = nodes.shape[2]
+        # the innermost loops run over the chunk's targets (contiguous, SIMD-friendly), and
+        # each node's distance to them is computed once and shared by the up to four
+        # segments that meet at the node
+        p = np.zeros((3, chunk))
+        for k in range(n_here):
+            p[0, k] = targets[0, m0 + k]
+            p[1, k] = targets[1, m0 + k]
+            p[2, k] = targets[2, m0 + k]
+        total = np.zeros((3, chunk))
+        # the segment sums in the working precision: the whole total (row_sums False)
+        # or the current node row's (row_sums True, added to the total row by row)
+        acc = np.zeros((3, chunk), dtype=work)
+        # rows[i % 2, :, j, k]: p_k - node(i, j) and its norm, for the current and last
+        # row, differences taken in float64 then stored in the working precision
+        rows = np.empty((2, 4, n_cols, chunk), dtype=work)
+        for i in range(n_rows):
+            cur = rows[i % 2]
+            prev = rows[(i + 1) % 2]
+            for j in range(n_cols):
+                nx = nodes[0, i, j]
+                ny = nodes[1, i, j]
+                nz = nodes[2, i, j]
+                for k in range(chunk):
+                    rx = p[0, k] - nx
+                    ry = p[1, k] - ny
+                    rz = p[2, k] - nz
+                    cur[0, j, k] = rx
+                    cur[1, j, k] = ry
+                    cur[2, j, k] = rz
+                    if seeded:  # float64 kernel (see _seeded_sqrt)
+                        cur[3, j, k] = _seeded_sqrt(rx * rx + ry * ry + rz * rz)
+                    else:
+                        cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz)
+            core_sq = work(max(row_core_radius_sq[i], floor_sq))
+            # spanwise segments of row i, (i, j) -> (i, j + 1), and the chordwise ones
+            # between rows i - 1 and i, (i - 1, j) -> (i, j): both segments that meet at
+            # node (i, j) in one pass over the chunk (one read of the node's distances and
+            # one update of the sums for two segments; 6% faster than two passes)
+            if i == 0:
+                for j in range(n_cols - 1):
+                    _accumulate_segment(cur[:, j], cur[:, j + 1], work(span_strengths[i, j]),
+                                        core_sq, guard, acc)
+            else:
+                for j in range(n_cols - 1):
+                    _accumulate_two_segments(
+                        cur[:, j], cur[:, j + 1], work(span_strengths[i, j]), prev[:, j],
+                        work(chord_strengths[i - 1, j]), core_sq, guard, acc,
+                    )
+                _accumulate_segment(prev[:, n_cols - 1], cur[:, n_cols - 1],
+                                    work(chord_strengths[i - 1, n_cols - 1]), core_sq, guard,
+                                    acc)
+            if row_sums:
+                for k in range(chunk):
+                    total[0, k] += acc[0, k]
+                    total[1, k] += acc[1, k]
+                    total[2, k] += acc[2, k]
+                acc[:] = 0.0
+        # one of the two is zero: the total (no row sums) or the last row's sums (added)
+        for k in range(n_here):
+            out[0, m0 + k] += _INV_4PI * (total[0, k] + acc[0, k])
+            out[1, m0 + k] += _INV_4PI * (total[1, k] + acc[1, k])
+            out[2, m0 + k] += _INV_4PI * (total[2, k] + acc[2, k])
+
+    body.__name__ = body.__qualname__ = f"lattice_chunk_{work.__name__}"
+    return njit(fastmath=True, cache=True, nogil=True, inline="always",
+                error_model="numpy")(body)
+
+
+def _lattice_kernel(work: type, chunk: int, tiny: float, row_sums: bool, doc: str):  # noqa: ANN202
+    """Compile the lattice kernel for one working precision (one source, two kernels).
+
+    Parameters
+    ----------
+    work, chunk, tiny, row_sums
+        As in :func:`_chunk_body`: the working precision, targets per chunk, the
+        denominator's guard and whether node rows are summed apart.
+    doc
+        The kernel's docstring.
+
+    Returns
+    -------
+    numba.core.registry.CPUDispatcher
+        The kernel, with the signature and behaviour of :func:`lattice_velocities`.
+    """
+    body = _chunk_body(work, chunk, tiny, row_sums)
+
+    def kernel(targets, nodes, span_strengths, chord_strengths, row_core_radius_sq,  # noqa: ANN001
+               out) -> None:  # noqa: ANN001
         n_targets = targets.shape[1]
-        # Targets are processed in chunks: the innermost loops run over the chunk's targets
-        # (contiguous, SIMD-friendly), and each node's distance to them is computed once and
-        # shared by the up to four segments that meet at the node.
         n_chunks = (n_targets + chunk - 1) // chunk
         for c in prange(n_chunks):
             m0 = c * chunk
-            n_here = min(n_targets, m0 + chunk) - m0
-            p = np.zeros((3, chunk))
-            for k in range(n_here):
-                p[0, k] = targets[0, m0 + k]
-                p[1, k] = targets[1, m0 + k]
-                p[2, k] = targets[2, m0 + k]
-            total = np.zeros((3, chunk))
-            # the segment sums in the working precision: the whole total (row_sums False)
-            # or the current node row's (row_sums True, added to the total row by row)
-            acc = np.zeros((3, chunk), dtype=work)
-            # rows[i % 2, :, j, k]: p_k - node(i, j) and its norm, for the current and last
-            # row, differences taken in float64 then stored in the working precision
-            rows = np.empty((2, 4, n_cols, chunk), dtype=work)
-            for i in range(n_rows):
-                cur = rows[i % 2]
-                prev = rows[(i + 1) % 2]
-                for j in range(n_cols):
-                    nx = nodes[0, i, j]
-                    ny = nodes[1, i, j]
-                    nz = nodes[2, i, j]
-                    for k in range(chunk):
-                        rx = p[0, k] - nx
-                        ry = p[1, k] - ny
-                        rz = p[2, k] - nz
-                        cur[0, j, k] = rx
-                        cur[1, j, k] = ry
-                        cur[2, j, k] = rz
-                        if seeded:  # float64 kernel (see _seeded_sqrt)
-                            cur[3, j, k] = _seeded_sqrt(rx * rx + ry * ry + rz * rz)
-                        else:
-                            cur[3, j, k] = np.sqrt(rx * rx + ry * ry + rz * rz)
-                core_sq = work(row_core_radius_sq[i])
-                # spanwise segments of row i, (i, j) -> (i, j + 1), and the chordwise ones
-                # between rows i - 1 and i, (i - 1, j) -> (i, j): both segments that meet at
-                # node (i, j) in one pass over the chunk (one read of the node's distances and
-                # one update of the sums for two segments; 6% faster than two passes)
-                if i == 0:
-                    for j in range(n_cols - 1):
-                        _accumulate_segment(cur[:, j], cur[:, j + 1], work(span_strengths[i, j]),
-                                            core_sq, guard, acc)
-                else:
-                    for j in range(n_cols - 1):
-                        _accumulate_two_segments(
-                            cur[:, j], cur[:, j + 1], work(span_strengths[i, j]), prev[:, j],
-                            work(chord_strengths[i - 1, j]), core_sq, guard, acc,
-                        )
-                    _accumulate_segment(prev[:, n_cols - 1], cur[:, n_cols - 1],
-                                        work(chord_strengths[i - 1, n_cols - 1]), core_sq, guard,
-                                        acc)
-                if row_sums:
-                    for k in range(chunk):
-                        total[0, k] += acc[0, k]
-                        total[1, k] += acc[1, k]
-                        total[2, k] += acc[2, k]
-                    acc[:] = 0.0
-            # one of the two is zero: the total (no row sums) or the last row's sums (added)
-            for k in range(n_here):
-                out[0, m0 + k] += _INV_4PI * (total[0, k] + acc[0, k])
-                out[1, m0 + k] += _INV_4PI * (total[1, k] + acc[1, k])
-                out[2, m0 + k] += _INV_4PI * (total[2, k] + acc[2, k])
+            body(targets, m0, min(n_targets, m0 + chunk) - m0, nodes, span_strengths,
+                 chord_strengths, row_core_radius_sq, 0.0, out)
 
     kernel.__doc__ = doc
     # its own name: Numba names the cache files after it (one index file per kernel)
@@ -450,3 +480,92 @@ _MIXED_DOC = """:func:`lattice_velocities` with the per-segment arithmetic in fl
     """ + _LATTICE_PARAMETERS
 
 lattice_velocities_mixed = _lattice_kernel(np.float32, _CHUNK32, _TINY32, True, _MIXED_DOC)
+
+# the two precisions' chunk bodies of the block kernel (each chunk as in its own kernel)
+_BODY64 = _chunk_body(np.float64, _CHUNK, _TINY, False)
+_BODY32 = _chunk_body(np.float32, _CHUNK32, _TINY32, True)
+
+
+@njit(parallel=True, fastmath=True, cache=True, nogil=True, error_model="numpy")
+def _lattice_velocities_blocks(
+    targets: FloatArray,
+    nodes: FloatArray,
+    span_strengths: FloatArray,
+    chord_strengths: FloatArray,
+    row_core_radius_sq: FloatArray,
+    chunk_starts: NDArray[np.int64],
+    chunk_floor_sq: FloatArray,
+    chunk_mixed: NDArray[np.bool_],
+    out: FloatArray,
+) -> None:
+    """The lattice kernels over chunks of targets, each with its core floor and precision.
+
+    Chunk ``c`` is targets ``chunk_starts[c] .. chunk_starts[c + 1] - 1`` (at most
+    :data:`_CHUNK` of them for float64, :data:`_CHUNK32` for mixed), computed exactly as
+    :func:`lattice_velocities` (``chunk_mixed[c]`` False) or :func:`lattice_velocities_mixed`
+    (True) compute them, with the rows' squared cores raised to ``chunk_floor_sq[c]`` [m^2].
+    Other arrays as in :func:`lattice_velocities`. Called through
+    :func:`add_lattice_velocities`.
+    """
+    for c in prange(chunk_starts.shape[0] - 1):
+        m0 = chunk_starts[c]
+        n_here = chunk_starts[c + 1] - m0
+        if chunk_mixed[c]:
+            _BODY32(targets, m0, n_here, nodes, span_strengths, chord_strengths,
+                    row_core_radius_sq, chunk_floor_sq[c], out)
+        else:
+            _BODY64(targets, m0, n_here, nodes, span_strengths, chord_strengths,
+                    row_core_radius_sq, chunk_floor_sq[c], out)
+
+
+def add_lattice_velocities(
+    blocks: list[tuple[FloatArray, FloatArray, float, bool]],
+    nodes: FloatArray,
+    span_strengths: FloatArray,
+    chord_strengths: FloatArray,
+    row_core_radius_sq: FloatArray,
+) -> None:
+    """Add one lattice's velocity at several blocks of targets, in one parallel pass.
+
+    Each block is what one call of :func:`lattice_velocities` (or, mixed, of
+    :func:`lattice_velocities_mixed`) with the row cores ``np.maximum(row_core_radius_sq,
+    floor_sq)`` would compute, to the last bit; one pass over all of them costs one parallel
+    region instead of one per block (a step's bound-segment midpoints, their reflections and
+    its wake nodes: the small blocks no longer wait on their own for the threads to wake).
+
+    Parameters
+    ----------
+    blocks
+        ``(targets, out, floor_sq, mixed)`` per block: (3, M) target points [m], the (3, M)
+        velocities [m/s] to increment in place, the squared core floor [m^2] (0: the rows'
+        own cores) and whether the block takes the float32 per-segment arithmetic.
+    nodes, span_strengths, chord_strengths, row_core_radius_sq
+        The lattice, as in :func:`lattice_velocities`.
+    """
+    starts: list[NDArray[np.int64]] = []
+    floors: list[float] = []
+    mixed: list[bool] = []
+    offset = 0
+    for targets, _, floor_sq, is_mixed in blocks:
+        m = targets.shape[1]
+        if m == 0:
+            continue
+        chunk = _CHUNK32 if is_mixed else _CHUNK
+        first = np.arange(offset, offset + m, chunk, dtype=np.int64)
+        starts.append(first)
+        floors.extend([float(floor_sq)] * first.shape[0])
+        mixed.extend([bool(is_mixed)] * first.shape[0])
+        offset += m
+    if offset == 0:
+        return
+    chunk_starts = np.concatenate([*starts, np.array([offset], dtype=np.int64)])
+    all_targets = np.ascontiguousarray(np.concatenate([b[0] for b in blocks], axis=1))
+    out = np.concatenate([b[1] for b in blocks], axis=1)
+    _lattice_velocities_blocks(all_targets, nodes, span_strengths, chord_strengths,
+                               row_core_radius_sq, chunk_starts, np.array(floors),
+                               np.array(mixed, dtype=np.bool_), out)
+    offset = 0
+    for _, block_out, _, _ in blocks:
+        m = block_out.shape[1]
+        block_out[...] = out[:, offset : offset + m]
+        offset += m

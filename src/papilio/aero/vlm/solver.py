@@ -64,8 +64,8 @@ from papilio.aero.interface import AerodynamicModel, SurfaceKinematics, SurfaceL
 from papilio.aero.vlm import leading_edge
 from papilio.aero.vlm import leading_edge_shedding as shedding
 from papilio.aero.vlm.kernels import (
+    add_lattice_velocities,
     lattice_velocities,
-    lattice_velocities_mixed,
     ring_normal_influence,
 )
 from papilio.aero.vlm.lattice import LiftingSurface
@@ -91,7 +91,7 @@ from papilio.aero.vlm.tree import (
     parameters_for_tolerance,
     tree_velocities,
 )
-from papilio.aero.vlm.wake import WAKE_MODELS, WAKE_SOLVERS, Wake
+from papilio.aero.vlm.wake import WAKE_MODELS, WAKE_PRECISIONS, WAKE_SOLVERS, Wake
 from papilio.air import KINEMATIC_VISCOSITY_M2_S, core_growth_rate
 from papilio.errors import ConfigError
 from papilio.geometry import panel_centroids
@@ -150,9 +150,6 @@ SHARP_WAKE_CHORDS = 0.75
 #: In hover (no free stream, no convective time scale): the newest rows that keep the small
 #: cores.
 SHARP_WAKE_ROWS = 6
-
-#: The kernels of ``VortexLatticeModel(wake_precision=...)`` for the wake nodes' velocities.
-_WAKE_KERNELS = {"double": lattice_velocities, "mixed": lattice_velocities_mixed}
 
 #: ``wake_solver = "auto"`` considers the tree code from this many older-wake segments on:
 #: the break-even measured with ``benchmarks/wake_tree.py`` on the 2-core project machine
@@ -515,9 +512,9 @@ class VortexLatticeModel(AerodynamicModel):
                 f"wake_tree_tolerance = {wake_tree_tolerance!r}: must be in (0, 1)"
             )
         self.wake_solver = wake_solver
-        if wake_precision not in _WAKE_KERNELS:
+        if wake_precision not in WAKE_PRECISIONS:
             raise ConfigError(f"wake_precision = {wake_precision!r}: must be one of "
-                              f"{', '.join(_WAKE_KERNELS)}")
+                              f"{', '.join(WAKE_PRECISIONS)}")
         self.wake_precision = wake_precision  # read every step, like wake_solver
         self.wake_tree_tolerance = float(wake_tree_tolerance)
         self._tree_parameters = parameters_for_tolerance(self.wake_tree_tolerance)
@@ -1374,20 +1371,20 @@ class VortexLatticeModel(AerodynamicModel):
             wake_induced = np.zeros_like(wake_targets)
         cross_sq = self.interaction_core_radius**2
         tree = self._tree
+        mixed = self.wake_precision == "mixed"
         for s in range(self.n_surfaces):
             nodes, span, chord, cores = self._combined_lattice(
                 s, state.circulation[s], None if tree is None else 1
             )
-            for r, targets in enumerate(surface_targets):
-                # a surface sees another's lattice through the interaction core
-                row_cores = cores if r == s else np.maximum(cores, cross_sq)
-                lattice_velocities(targets, nodes, span, chord, row_cores, surface_induced[r])
+            # one pass over every target block (kernels.add_lattice_velocities): a surface
+            # sees another's lattice through the interaction core, wake nodes see every
+            # segment, bound ones included, through the wake core
+            blocks = [(targets, surface_induced[r], 0.0 if r == s else cross_sq, False)
+                      for r, targets in enumerate(surface_targets)]
             if wake_targets is not None and wake_induced is not None:
-                # wake nodes see every segment, bound ones included, through the wake core
-                wake_cores = np.maximum(cores, max(self.wake_core_radius**2, cross_sq))
-                _WAKE_KERNELS[self.wake_precision](
-                    wake_targets, nodes, span, chord, wake_cores, wake_induced
-                )
+                blocks.append((wake_targets, wake_induced,
+                               max(self.wake_core_radius**2, cross_sq), mixed))
+            add_lattice_velocities(blocks, nodes, span, chord, cores)
         if tree is not None:
             # the older wake rows, once for every target (their cores exceed every floor)
             _add_tree_velocities(
@@ -1455,22 +1452,19 @@ class VortexLatticeModel(AerodynamicModel):
             wake_induced = np.zeros_like(wake_targets)
         cross_sq = self.interaction_core_radius**2
         tree = self._tree
+        mixed = self.wake_precision == "mixed"
         for s in sources:
             nodes, span, chord, cores = self._combined_lattice(
                 s, state.circulation[s], None if tree is None else 1
             )
-            cross_cores = np.maximum(cores, cross_sq)
-            for k, r in enumerate(sources):
-                row_cores = cores if r == s else cross_cores
-                lattice_velocities(surface_targets[k], nodes, span, chord, row_cores,
-                                   surface_induced[k])
-            lattice_velocities(mirrored_targets, nodes, span, chord, cross_cores,
-                               mirrored_induced)
+            # every target block in one pass (kernels.add_lattice_velocities)
+            blocks = [(surface_targets[k], surface_induced[k], 0.0 if r == s else cross_sq,
+                       False) for k, r in enumerate(sources)]
+            blocks.append((mirrored_targets, mirrored_induced, cross_sq, False))
             if free:
-                wake_cores = np.maximum(cores, max(self.wake_core_radius**2, cross_sq))
-                _WAKE_KERNELS[self.wake_precision](
-                    wake_targets, nodes, span, chord, wake_cores, wake_induced
-                )
+                blocks.append((wake_targets, wake_induced,
+                               max(self.wake_core_radius**2, cross_sq), mixed))
+            add_lattice_velocities(blocks, nodes, span, chord, cores)
         if tree is not None:
             _add_tree_velocities(
                 tree, [*surface_targets, mirrored_targets, *([wake_targets] if free else [])],
