@@ -21,8 +21,9 @@ prints one line per mesh::
 
 ``--profile FILE`` writes a cProfile of the timed runs (read it with ``python -m pstats``);
 ``--tree`` overrides the case's ``aerodynamics.wake_solver`` (default ``auto``);
-``--precision mixed`` convects the wake with the float32 kernel
-(``VortexLatticeModel(wake_precision="mixed")``; default ``double``);
+``--precision`` overrides the case's ``aerodynamics.wake_precision`` (the case's own is
+``mixed``: the wake convected with the float32 kernel, ``VortexLatticeModel(wake_precision=
+"mixed")``; ``double`` is the all-float64 computation);
 ``--symmetry`` overrides the case's ``aerodynamics.symmetry`` (default ``auto``: this
 symmetric flight computes the right wing and mirrors it; ``none`` computes both).
 """
@@ -43,7 +44,7 @@ CASE = Path(__file__).resolve().parent.parent / "cases" / "yokoyama2013_prescrib
 
 
 def flap_times(n_chord: int, n_span: int, flaps: int, wake_solver: str | None = None,
-               precision: str = "double", symmetry: str | None = None
+               precision: str | None = None, symmetry: str | None = None
                ) -> tuple[int, list[float], list[float]]:
     """Run the case on an n_chord x n_span mesh per wing; (bound panels, wall seconds per
     flap, CPU seconds per flap)."""
@@ -53,9 +54,10 @@ def flap_times(n_chord: int, n_span: int, flaps: int, wake_solver: str | None = 
         aero = replace(aero, wake_solver=wake_solver)
     if symmetry is not None:
         aero = replace(aero, symmetry=symmetry)
+    if precision is not None:
+        aero = replace(aero, wake_precision=precision)
     case = replace(case, aerodynamics=aero)
     sim = Simulation(case)
-    sim.aero.wake_precision = precision  # read every step
     marks = [time.perf_counter()]
     cpu = [time.process_time()]
 
@@ -77,8 +79,8 @@ def main() -> None:
     parser.add_argument("--profile", default=None, help="write a cProfile of the timed runs")
     parser.add_argument("--tree", default=None, choices=("auto", "direct", "tree"),
                         help="wake velocity solver (default: the case's)")
-    parser.add_argument("--precision", default="double", choices=("double", "mixed"),
-                        help="arithmetic of the wake-convection kernel (default double)")
+    parser.add_argument("--precision", default=None, choices=("double", "mixed"),
+                        help="arithmetic of the wake-convection kernel (default: the case's)")
     parser.add_argument("--symmetry", default=None, choices=("auto", "mirror", "none"),
                         help="mirror symmetry of the lattice (default: the case's, auto)")
     args = parser.parse_args()

@@ -53,7 +53,9 @@ def test_mirrored_prescribed_flight_equals_the_full_computation() -> None:
     mirrored run equals the full computation's to round-off (1e-12 of its largest value)."""
     case = load_case(CASES / "yokoyama2013_prescribed.toml").with_flaps(1)
     case = replace(case, time=replace(case.time, steps_per_flap=30))
-    case = _with(case, n_chord=2, n_span=4)
+    # double precision: float32 wake arithmetic would break the full computation's symmetry
+    # at ~1e-6 (the case's own setting is mixed, which the mirror keeps exact)
+    case = _with(case, n_chord=2, n_span=4, wake_precision="double")
     runs = {}
     for symmetry in ("none", "auto"):
         sim = Simulation(_with(case, symmetry=symmetry))
@@ -73,13 +75,21 @@ def test_mirrored_prescribed_flight_equals_the_full_computation() -> None:
     assert np.all(force[:, 2] == 0.0)  # no side force at all: symmetric by construction
 
 
+def _with_wake_precision(text: str, precision: str) -> str:
+    """The case text with ``aerodynamics.wake_precision`` set to ``precision`` (the key
+    replaced where the case has it, added otherwise)."""
+    lines = [line for line in text.splitlines(keepends=True)
+             if not line.startswith("wake_precision")]
+    text = "".join(lines)
+    return text.replace("[aerodynamics]\n", f'[aerodynamics]\nwake_precision = "{precision}"\n', 1)
+
+
 def test_wake_precision_key_reaches_the_lattice(tmp_path: Path) -> None:
     text = (CASES / "yokoyama2013_prescribed.toml").read_text()
     path = tmp_path / "case.toml"
-    path.write_text(text.replace('[aerodynamics]\n', '[aerodynamics]\nwake_precision = "mixed"\n',
-                                 1))
-    assert Simulation(load_case(path)).aero.wake_precision == "mixed"
-    path.write_text(text.replace('[aerodynamics]\n', '[aerodynamics]\nwake_precision = "half"\n',
-                                 1))
+    for precision in ("double", "mixed"):  # the case's own setting and the other
+        path.write_text(_with_wake_precision(text, precision))
+        assert Simulation(load_case(path)).aero.wake_precision == precision
+    path.write_text(_with_wake_precision(text, "half"))
     with pytest.raises(ConfigError, match="aerodynamics.wake_precision"):
         load_case(path)
