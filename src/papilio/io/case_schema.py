@@ -312,7 +312,7 @@ SECTIONS: tuple[Section, ...] = (
                 "none: both wings computed"),
         Key("wake_precision", "string", "AeroConfig.wake_precision", allowed=WAKE_PRECISIONS,
             doc="vlm only: double, or mixed (float32 per-segment arithmetic of the free wake's "
-                "convection, 1.25-1.3x faster; docs/performance.md)"),
+                "convection, 1.25-1.5x less CPU per flap; docs/performance.md)"),
         Key("leading_edge", "string", "AeroConfig.leading_edge", allowed=LEADING_EDGE_MODELS),
         Key("lesp_critical", "float", "AeroConfig.lesp_critical", positive=True, upper=10.0),
         Key("intersections", "string", "AeroConfig.intersections",

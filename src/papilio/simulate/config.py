@@ -114,9 +114,10 @@ class AeroConfig:
         wings are not mirror images stops the run with a ConfigError) or ``"none"``.
     wake_precision
         Arithmetic of the free wake's convection velocities (vortex lattice): ``"double"``
-        (default) or ``"mixed"`` (float32 per-segment arithmetic, 1.25-1.3x faster per flap;
-        see ``wake_precision`` of :class:`papilio.aero.vlm.VortexLatticeModel` and
-        docs/performance.md for the load differences it makes).
+        (default) or ``"mixed"`` (float32 per-segment arithmetic, 1.25-1.3x faster per flap
+        on Intel, 1.5x on Zen 5; the prescribed B case uses it); see ``wake_precision`` of
+        :class:`papilio.aero.vlm.VortexLatticeModel` and docs/performance.md for the load
+        differences it makes).
     intersections
         What a vortex-lattice run does when two wings (or a wing and a body) pass through
         each other: ``"warn"`` (one warning with the time and depth, default), ``"error"``

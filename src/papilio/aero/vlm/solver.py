@@ -387,7 +387,9 @@ class VortexLatticeModel(AerodynamicModel):
         sooner. With ``mirror`` the symmetry stays exact, and the prescribed butterfly's
         loads move by 9e-8 of their amplitude in three flaps, but the tethered individual
         A's wake (its wings sweep through it) amplifies the float32 differences to 7e-4 of
-        the amplitude (docs/performance.md): an opt-in for flights known to tolerate it.
+        the amplitude (docs/performance.md): an opt-in for flights known to tolerate it
+        (``cases/yokoyama2013_prescribed.toml`` sets it: loads within 3.2e-7 of the double
+        run's amplitude over its three flaps, 1.5x less CPU per flap on Zen 5).
     core_growth
         Growth rate [m^2/s] of the wake cores' squared radius with age:
         ``rc(age)^2 = wake_core_radius^2 + core_growth * age`` (Lamb-Oseen diffusion,
