@@ -5,6 +5,7 @@ from numba import njit
 
 from papilio.aero.vlm.kernels import (
     _seeded_sqrt,
+    add_lattice_velocities,
     lattice_velocities,
     lattice_velocities_mixed,
     ring_normal_influence,
@@ -194,3 +195,27 @@ def test_mixed_kernel_on_degenerate_segments_and_a_random_lattice() -> None:
     lattice_velocities_mixed(targets, soa, span, chord, np.full(7, 1e-4), out)
     scale = np.sqrt(np.mean(np.sum(ref**2, axis=0)))
     assert np.linalg.norm(out - ref, axis=0).max() / scale <= 1e-5
+
+
+def test_one_pass_over_blocks_equals_one_call_per_block_to_the_bit() -> None:
+    """add_lattice_velocities: blocks of 70, 0, 33 and 130 targets (not multiples of either
+    chunk), each with its core floor (0: the rows' own cores) and precision, added to nonzero
+    outputs, give exactly the bits of one lattice_velocities / lattice_velocities_mixed call
+    per block with the rows' cores raised to the floor."""
+    rng = np.random.default_rng(5)
+    nodes = np.ascontiguousarray(rng.random((3, 9, 6)))
+    span, chord = net_segment_strengths(rng.standard_normal((8, 5)))
+    cores = rng.uniform(1e-5, 4e-4, 9)
+    sizes, floors, mixed = (70, 0, 33, 130), (0.0, 1e-4, 2e-4, 3e-4), (False, False, True, False)
+    targets = [rng.random((3, m)) for m in sizes]
+    start = [rng.standard_normal((3, m)) for m in sizes]
+    expected = [s.copy() for s in start]
+    for x, out, floor, is_mixed in zip(targets, expected, floors, mixed, strict=True):
+        kernel = lattice_velocities_mixed if is_mixed else lattice_velocities
+        kernel(x, nodes, span, chord, np.maximum(cores, floor), out)
+    got = [s.copy() for s in start]
+    add_lattice_velocities(list(zip(targets, got, floors, mixed, strict=True)), nodes, span,
+                           chord, cores)
+    for g, e, s in zip(got, expected, start, strict=True):
+        assert np.array_equal(g, e)
+        assert g.size == 0 or not np.array_equal(g, s)  # something was added
