@@ -84,5 +84,5 @@ ax.plot(samples_c[:, 0], np.degrees(samples_c[:, 1]), "o", color="tab:blue", ms=
 ax.axhline(np.degrees(theta_ref), color="0.4", ls=":", lw=0.8, label="orbit at the samples")
 ax.set_xlabel("t [s]")
 ax.set_ylabel("theta_t [deg]")
-ax.legend(loc="upper left", fontsize=8, ncols=2)
+ax.legend(loc="lower left", fontsize=8, ncols=2)  # the open loop falls away below
 plt.show()
