@@ -81,6 +81,8 @@ def test_shipped_controlled_case_is_the_orbit_with_control(shipped) -> None:
     assert case.time.steps_per_flap == orbit.time.steps_per_flap == steps
     assert gains.samples_per_period == samples
     assert case.aerodynamics == orbit.aerodynamics
+    # flown for many periods, drifting downstream: only a tumble stops it
+    assert case.free_flight.max_displacement >= 5.0
 
 
 def test_shipped_gains_are_the_lqr_of_their_own_linear_model(shipped) -> None:

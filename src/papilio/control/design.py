@@ -56,6 +56,8 @@ FloatArray = NDArray[np.float64]
 STABILITY_FILE = "stability.json"
 #: Central-difference step of the states, in state scales.
 STATE_STEP = 0.1
+#: The travel limit [m] of a controlled case at least (``free_flight.max_displacement_m``).
+CONTROLLED_MAX_DISPLACEMENT = 5.0
 
 
 @dataclass
@@ -311,8 +313,9 @@ def write_controlled(design: ControlDesign, out: str | Path, inputs: str,
     """Write ``OUT/NAME_gains.json`` and ``OUT/NAME.toml`` (module notes).
 
     The controlled case is the orbit's trimmed case file with ``[control]`` added (law, gains
-    file, the design keys used), named ``NAME`` (default ``controlled``), and its start
-    state copied beside it.
+    file, the design keys used) and its travel limit widened to
+    :data:`CONTROLLED_MAX_DISPLACEMENT` at least, named ``NAME`` (default ``controlled``), and
+    its start state copied beside it.
 
     Parameters
     ----------
@@ -346,6 +349,12 @@ def write_controlled(design: ControlDesign, out: str | Path, inputs: str,
         if state_src != state_dst:
             atomic_write_bytes(state_dst, state_src.read_bytes())
         data["free_flight"]["initial_state"] = Path(state_rel).name
+    # a controlled flight is flown for many periods, drifting downstream with the air (about
+    # 14 mm a flap on B's free-wake orbit, from a start already past earlier flights): only a
+    # tumble should stop it, not the orbit search's travel limit
+    ff = data.setdefault("free_flight", {})
+    ff["max_displacement_m"] = max(float(ff.get("max_displacement_m", 0.0)),
+                                   CONTROLLED_MAX_DISPLACEMENT)
     gains_file = f"{name}_gains.json"
     gains_path = design.gains.save(out / gains_file)
     stem = data.get("name", src.stem)
