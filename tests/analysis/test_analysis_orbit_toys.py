@@ -57,6 +57,12 @@ def test_damped_newton_finds_the_known_duffing_orbit() -> None:
     np.testing.assert_allclose(res.p0, p_ref, atol=1e-7)
     with pytest.raises(ConfigError, match="solver"):
         solve_orbit(sys_, solver="bfgs")
+    # started on the orbit it stops after its first Jacobian, there (a re-trim of a shipped
+    # orbit: the free-wake one's command converges at once)
+    again = solve_orbit(sys_, x_start=res.x0, p_start=res.p0, tolerance=1e-6,
+                        max_iterations=5, fd_step=1e-6, solver="newton")
+    assert again.converged and again.iterations == 1
+    np.testing.assert_array_equal(again.p0, res.p0)
 
 
 def test_monodromy_matches_the_analytic_one() -> None:

@@ -122,3 +122,32 @@ def test_period_map_with_passive_feathering() -> None:
     motion = PrescribedMotion(case.kinematics, case.thorax)
     t_end = float(ds["time"].values[-1])
     assert abs(generalized(ds, "q").values[-1, 14] - motion.evaluate(t_end)[0][14]) > 1e-4
+
+
+LATTICE = {**CASE, "aerodynamics": {"model": "vlm", "wake": "none", "n_chord": 2, "n_span": 4},
+           "time": {"flaps": 1, "steps_per_flap": 100}}
+
+
+def test_flown_clearance_of_passive_wings_on_a_lattice() -> None:
+    """Rigid wings: the clearance over a flight's own records equals the kinematics' (the
+    joints are prescribed; an independent path through the flown states). Passive wings:
+    each flight records its clearance, which the kinematics' target feathering does not
+    give."""
+    from papilio.analysis.periodic import _wing_grids, sagittal_clearance_at
+
+    rigid = case_from_mapping(LATTICE)
+    pm = PeriodMap(rigid, release_state(rigid))
+    assert not pm.flown_clearance
+    assert pm.fly(pm.x0).clearance == float("inf")
+    sim = pm.simulation(pm.x0, pm.p0)
+    sim.run()
+    recs = sim.loop.records[:-1]  # one period of instants, as the kinematic scan samples it
+    flown = min(sagittal_clearance_at(sim.system, _wing_grids(sim), r.q, r.qd) for r in recs)
+    assert flown == pytest.approx(pm.sagittal_clearance(pm.p0), rel=1e-9, abs=1e-12)
+
+    passive = case_from_mapping({**LATTICE, "wings": {"feathering": "passive"}})
+    pp = PeriodMap(passive, release_state(passive))
+    assert pp.flown_clearance
+    fl = pp.fly(pp.x0)
+    assert fl.diverged is None and np.isfinite(fl.clearance)
+    assert abs(fl.clearance - pp.sagittal_clearance(pp.p0)) > 1e-6  # the wing twists

@@ -18,6 +18,8 @@ from papilio.io.case import load_case
 from papilio.outputs import generalized
 from papilio.simulate import Simulation
 
+CASES = Path(__file__).resolve().parents[2] / "cases"
+
 
 @pytest.fixture(scope="module")
 def case_file(tmp_path_factory) -> Path:
@@ -169,3 +171,43 @@ def test_resampled_orbit_start_keeps_the_body_state(case_file: Path, tmp_path: P
     assert main(["trim", str(files["case"]), "--out", str(tmp_path / "no"),
                  "--steps-per-flap", "0"]) == 2
     assert "steps-per-flap" in capsys.readouterr().err
+
+
+def test_rigid_record_starts_a_passive_search(tmp_path: Path) -> None:
+    """``--start-from`` a rigid wing's record into a passive case: the feathering states are
+    NaN (the base state's); a record lacking a body state is refused."""
+    from dataclasses import replace
+
+    from papilio.commands.trim import _start_state, _with_feathering
+
+    case = _with_feathering(load_case(CASES / "yokoyama2013_periodic_no_wake.toml"), "passive")
+    assert case.wings.passive and case.free_flight.initial_state is None
+    rec = json.loads((CASES / "yokoyama2013_periodic_no_wake.json").read_text())
+    path = tmp_path / "rigid.json"
+    path.write_text(json.dumps({"initial_state": rec["initial_state"]}))
+    x = _start_state(str(path), case)
+    assert np.all(np.isnan(x[-2:])) and np.all(np.isfinite(x[:-2]))
+    assert x[:5] == [rec["initial_state"][n] for n in ("y_t", "theta_t", "xdot_t", "ydot_t",
+                                                       "thetadot_t")]
+    del rec["initial_state"]["theta_t"]
+    path.write_text(json.dumps({"initial_state": rec["initial_state"]}))
+    with pytest.raises(ConfigError, match="theta_t"):
+        _start_state(str(path), case)
+    rigid = replace(case, wings=replace(case.wings, feathering="prescribed"))
+    assert _with_feathering(rigid, "prescribed") is rigid
+
+
+def test_trimmed_case_keeps_passive_wings(tmp_path: Path) -> None:
+    """The trimmed case of a passive search flies passive wings (``--feathering passive`` on
+    a rigid source case)."""
+    import shutil
+
+    from papilio.analysis.orbit import write_trimmed_case
+
+    orbit = PeriodicOrbit.load(CASES / "yokoyama2013_periodic_passive_no_wake.toml")
+    shutil.copyfile(CASES / "yokoyama2013_periodic_passive_no_wake.npz", tmp_path / "s.npz")
+    out = write_trimmed_case(orbit.case, tmp_path / "t.toml", "s.npz",
+                             CASES / "yokoyama2013_periodic_no_wake.toml")
+    written = load_case(out)
+    assert written.wings.passive
+    assert written.wings.torsion_stiffness == orbit.case.wings.torsion_stiffness == 8.0e-4

@@ -225,7 +225,8 @@ def write_trimmed_case(case: Case, path: Path, state_file: str, source: str | os
     The source case file's tables are kept (comments are not); ``[animal.kinematics]``
     becomes the full trimmed kinematics (radians), ``free_flight.initial_state`` the state
     file (relative to the written case), ``time.steps_per_flap`` the trimmed case's,
-    ``aerodynamics.wake`` the trimmed case's (a lattice), ``[perturbation]`` is dropped
+    ``aerodynamics.wake`` the trimmed case's (a lattice), ``[wings]`` the trimmed case's
+    feathering (``papilio trim --feathering``), ``[perturbation]`` is dropped
     (the orbit is unperturbed; add one to study a flight from it).
 
     Parameters
@@ -263,6 +264,12 @@ def write_trimmed_case(case: Case, path: Path, state_file: str, source: str | os
     data.setdefault("time", {})["steps_per_flap"] = int(case.time.steps_per_flap)
     if case.aerodynamics.model == "vlm":  # papilio trim --wake may have changed it
         data.setdefault("aerodynamics", {})["wake"] = case.aerodynamics.wake
+    if case.wings.passive:  # papilio trim --feathering may have changed it
+        data["wings"] = {"feathering": "passive",
+                         "torsion_stiffness_Nm_rad": float(case.wings.torsion_stiffness),
+                         "torsion_damping_ratio": float(case.wings.torsion_damping_ratio)}
+    else:
+        data.pop("wings", None)
     data.pop("perturbation", None)
     comments = "".join(f"# {line}\n" for line in header.splitlines())
     atomic_write_text(path, comments + tomli_w.dumps(data))

@@ -67,6 +67,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from papilio.errors import ConfigError, DivergenceError
 from papilio.simulate.checkpoint import SimulationState, case_identity
+from papilio.simulate.intersection import SAGITTAL_PLANE
 from papilio.simulate.motion import PrescribedMotion
 
 if TYPE_CHECKING:
@@ -168,6 +169,11 @@ class Flight:
         then the last good instant).
     cpu_s
         CPU time [s] of the process that flew it (the trim's CPU-time account).
+    clearance
+        With passive wings and a vortex lattice (:attr:`PeriodMap.flown_clearance`): the
+        smallest signed distance [m] of the wings' nodes from the thorax's sagittal plane
+        over the flight, from the flown coordinates (:func:`sagittal_clearance_at`); ``inf``
+        otherwise.
     """
 
     state: FloatArray
@@ -180,6 +186,7 @@ class Flight:
     x_t: FloatArray = field(default_factory=lambda: np.empty(0))
     diverged: str | None = None
     cpu_s: float = 0.0
+    clearance: float = float("inf")
 
 
 def energy_loss(sim: Simulation, samples: Sequence[Any]) -> float:
@@ -213,6 +220,48 @@ def energy_loss(sim: Simulation, samples: Sequence[Any]) -> float:
         return float(sim.system.kinetic_energy(r.q, r.qd) + sim.system.potential_energy(r.q))
 
     return work - (energy(samples[-1]) - energy(samples[0]))
+
+
+def sagittal_clearance_at(system: Any, grids: Sequence[tuple[str, FloatArray]],
+                          q: FloatArray, qd: FloatArray) -> float:
+    """Signed distance [m] of the wings' nodes from the thorax's sagittal plane at one instant.
+
+    Positive while every node of each wing stays on its own joint's side, negative by how far
+    the deepest node passes the plane (:func:`papilio.simulate.intersection.sagittal_crossing`
+    without its touching tolerance).
+
+    Parameters
+    ----------
+    system
+        The multibody system (``body_states(q, qd, frame)``).
+    grids
+        ``(wing body name, (N, 3) nodes in the wing frame [m])`` of each wing.
+    q, qd
+        (15,) coordinates and rates (Yokoyama et al. 2013 order).
+
+    Returns
+    -------
+    float
+        The clearance [m].
+    """
+    states = system.body_states(q, qd, frame="lab")
+    mid = states["thorax"]
+    lateral = mid.rotation[:, 1]
+    worst = float("inf")
+    for name, nodes in grids:
+        st = states[name]
+        placed = st.position + nodes @ st.rotation.T
+        side = float(np.sign((st.position - mid.position) @ lateral))
+        worst = min(worst, float((side * ((placed - mid.position) @ lateral)).min()))
+    return worst
+
+
+def _wing_grids(sim: Simulation) -> list[tuple[str, FloatArray]]:
+    """``(wing body, (N, 3) nodes in the wing frame [m])`` of a lattice simulation's wings."""
+    from papilio.simulate.runs import WING_BODIES
+
+    return [(n, np.asarray(sf.nodes).reshape(-1, 3))
+            for n, sf in zip(WING_BODIES, sim.aero.surfaces, strict=False)]
 
 
 class PeriodMap:
@@ -356,7 +405,9 @@ class PeriodMap:
         wings through each other or past the thorax's sagittal plane, a wing into the
         abdomen or the thorax), over one period of the joint motion; it depends on ``p``
         only. Empty for the aerodynamics models whose wings do not see each other
-        (quasi-steady).
+        (quasi-steady). With passive wings (:attr:`flown_clearance`) only a wing into a body
+        counts (the kinematics' feathering is the spring's target, not the flown angle): the
+        wings' clearance from each other is the flight's (:attr:`Flight.clearance`).
 
         Parameters
         ----------
@@ -371,13 +422,17 @@ class PeriodMap:
         import warnings
 
         from papilio.simulate import Simulation
+        from papilio.simulate.runs import WING_BODIES
 
         case = self.case_for(p)
         case = replace(case, free_flight=replace(case.free_flight, initial_state=None),
                        aerodynamics=replace(case.aerodynamics, intersections="warn"))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            return [r.message() for r in Simulation(case).intersections]
+            found = Simulation(case).intersections
+        if self.flown_clearance:
+            found = [r for r in found if r.pair[1] not in WING_BODIES + (SAGITTAL_PLANE,)]
+        return [r.message() for r in found]
 
     def sagittal_clearance(self, p: ArrayLike, samples: int | None = None) -> float:
         """Smallest distance [m] of the wings' nodes from the thorax's sagittal plane.
@@ -406,7 +461,6 @@ class PeriodMap:
         import warnings
 
         from papilio.simulate import Simulation
-        from papilio.simulate.runs import WING_BODIES
 
         if self.case.aerodynamics.model != "vlm":
             return float("inf")
@@ -416,21 +470,27 @@ class PeriodMap:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             sim = Simulation(case)
-        grids = [(n, np.asarray(sf.nodes).reshape(-1, 3))
-                 for n, sf in zip(WING_BODIES, sim.aero.surfaces, strict=False)]
+        grids = _wing_grids(sim)
         n = int(samples or case.time.steps_per_flap)
         worst = float("inf")
         for t in self.period * np.arange(n) / n:
             q, qd, _ = sim.motion.evaluate(float(t))
-            states = sim.system.body_states(q, qd, frame="lab")
-            mid = states["thorax"]
-            lateral = mid.rotation[:, 1]
-            for name, nodes in grids:
-                st = states[name]
-                placed = st.position + nodes @ st.rotation.T
-                side = float(np.sign((st.position - mid.position) @ lateral))
-                worst = min(worst, float((side * ((placed - mid.position) @ lateral)).min()))
+            worst = min(worst, sagittal_clearance_at(sim.system, grids, q, qd))
         return worst
+
+    @property
+    def flown_clearance(self) -> bool:
+        """Whether the wings' clearance must come from the flight, not the kinematics.
+
+        True with passive wings (``wings.feathering = "passive"``) and a vortex lattice: the
+        feathering angle is then a free coordinate, the kinematics give only its spring's
+        target, and a passive wing flown on a rigid orbit's kinematics twists through the
+        other (individual B's lumped-vortex orbit: 1.3 mm past the sagittal plane, against
+        +0.05 mm prescribed). Each flight then records its own clearance
+        (:attr:`Flight.clearance`), which the orbit search constrains
+        (:mod:`papilio.analysis.trim`, "Crossing wings").
+        """
+        return self.case.aerodynamics.model == "vlm" and self.case.wings.passive
 
     def simulation(self, x: ArrayLike, p: ArrayLike, periods: int = 1) -> Simulation:
         """A simulation restored at ``state_at(x, p)``, ready to fly ``periods`` periods.
@@ -495,10 +555,15 @@ class PeriodMap:
             diverged = str(err)
         recs = sim.loop.records
         loss = energy_loss(sim, recs)
+        clearance = float("inf")
+        if self.flown_clearance:
+            grids = _wing_grids(sim)
+            clearance = min((sagittal_clearance_at(sim.system, grids, r.q, r.qd)
+                             for r in recs), default=clearance)
         out = Flight(state=body_state(sim.loop.q, sim.loop.qd, self.state_names),
                      q=sim.loop.q.copy(), qd=sim.loop.qd.copy(), energy_loss=loss,
                      time=float(sim.loop.t), diverged=diverged,
-                     cpu_s=time.process_time() - cpu)
+                     cpu_s=time.process_time() - cpu, clearance=clearance)
         if trajectory:
             out.times = np.array([r.t for r in recs])
             out.states = np.array([body_state(r.q, r.qd, self.state_names) for r in recs])

@@ -77,6 +77,15 @@ feathering), not on one parameter. With the barrier alone the search stalled on 
 (every step of the lumped-vortex search of B crossed, residual 9 for 9 iterations).
 ``avoid_crossing=False`` turns both off.
 
+Passive wings (``wings.feathering = "passive"``) with a lattice: the feathering angle is flown,
+not prescribed, so the kinematics cannot say where the wings go (individual B's lumped-vortex
+orbit flown with passive wings: 1.3 mm past the sagittal plane, +0.05 mm with the prescribed
+feathering). The constraint residual then takes ``c`` from each flight's own motion
+(:attr:`papilio.analysis.periodic.Flight.clearance`; its row from the Jacobian's flights, over
+the states too), and the barrier keeps only a wing into a body
+(:meth:`~papilio.analysis.periodic.PeriodMap.crossings`): points that pass the plane are
+flown, and the orbit found must clear it like any other.
+
 Rough maps
 ----------
 The free wake's once-per-period map of Parantica sita B (4 x 8 panels) is not smooth on the
@@ -228,8 +237,12 @@ class _Problem:
         self.best: tuple[float, FloatArray] | None = None
         self.avoid_crossing = bool(avoid_crossing) and hasattr(pmap, "crossings")
         self._crossing: dict[bytes, bool] = {}
-        self.constrained = bool(avoid_crossing) and hasattr(pmap, "sagittal_clearance") \
-            and np.isfinite(pmap.sagittal_clearance(self.p_ref))
+        # passive wings: the clearance of each flight (the feathering is flown), else of the
+        # kinematics
+        self.flown = bool(getattr(pmap, "flown_clearance", False))
+        self.constrained = bool(avoid_crossing) and (self.flown or (
+            hasattr(pmap, "sagittal_clearance")
+            and np.isfinite(pmap.sagittal_clearance(self.p_ref))))
         self._clearance: dict[bytes, float] = {}
         self.margin = float(clearance_margin)
 
@@ -238,6 +251,10 @@ class _Problem:
         unconstrained)."""
         if not self.constrained:
             return np.empty(0)
+        if self.flown:
+            flight = self._flights([z])[0]
+            c = flight.clearance if flight is not None else -np.inf
+            return np.array([max(0.0, self.margin - c) / CLEARANCE_SCALE])
         _, p = self.point(z)
         key = p.tobytes()
         if key not in self._clearance:
@@ -346,7 +363,8 @@ class _Problem:
         # Broyden's secant updates between full finite-difference Jacobians: every flight
         # the solver asks for updates J with (dz, dr) from the previous one; a full Jacobian
         # (n flights in parallel) is flown at the start and every `refresh` iterations.
-        memory: dict[str, Any] = {"J": None, "z": None, "r": None, "since": 0}
+        # (a flown clearance's row is flown with the full Jacobian and kept in between)
+        memory: dict[str, Any] = {"J": None, "z": None, "r": None, "since": 0, "row": None}
 
         def fun(z: FloatArray) -> FloatArray:
             r, _ = self.evaluate(z)
@@ -363,7 +381,8 @@ class _Problem:
             return np.concatenate([self.weights * r, c])
 
         def jac(z: FloatArray) -> FloatArray:
-            if memory["J"] is None or memory["since"] + 1 >= self.refresh:
+            fresh = memory["J"] is None or memory["since"] + 1 >= self.refresh
+            if fresh:
                 r, jr, _, e = self.jacobian(z)
                 memory["J"], memory["since"] = jr, 0
             else:
@@ -377,7 +396,9 @@ class _Problem:
                 raise _Converged
             if self.counter["iterations"] >= self.counter["max_iterations"]:
                 raise _Converged
-            return np.vstack([self.weights[:, None] * jr, self._clearance_row(z)])
+            if fresh or not self.flown:
+                memory["row"] = self._clearance_row(z)
+            return np.vstack([self.weights[:, None] * jr, memory["row"]])
 
         self.counter["max_iterations"] = self.counter["iterations"] + max_iterations
         try:
@@ -411,6 +432,7 @@ class _Problem:
         z = np.zeros(self.n)
         for _ in range(max_iterations):
             r, jr, _, e = self.jacobian(z)
+            self.evaluate(z)  # the point's flight is the Jacobian's (cached): keeps the best
             self.report(r, e)
             c = self.clearance_residual(z)
             if np.max(np.abs(r)) <= self.tol and np.all(c <= self.tol):
@@ -441,12 +463,14 @@ class _Problem:
         return self.best[1]
 
     def _clearance_row(self, z: FloatArray) -> FloatArray:
-        """Forward-difference row of the clearance residual (the states do not move wings)."""
+        """Forward-difference row of the clearance residual: over the parameters (the states
+        do not move rigid wings), over every unknown for a flown clearance (the Jacobian's
+        own flights)."""
         c0 = self.clearance_residual(z)
         if c0.size == 0:
             return np.empty((0, self.n))
         row = np.zeros((1, self.n))
-        for j in range(len(self.free), self.n):
+        for j in range(0 if self.flown else len(self.free), self.n):
             e = np.zeros(self.n)
             e[j] = self.h
             if self.crosses(z + e):
@@ -638,7 +662,9 @@ def solve_orbit(
     pmap
         The map (its ``gauge_states`` are kept at ``x_start``'s values).
     x_start, p_start
-        Start of the search (default ``pmap.x0``, ``pmap.p0``).
+        Start of the search (default ``pmap.x0``, ``pmap.p0``); a NaN entry of ``x_start``
+        takes ``pmap.x0``'s value (e.g. the feathering states of a passive wing started from a
+        rigid wing's orbit: the base state's, after the passive lead-in).
     weights
         ``w_i`` of the scaled residuals (default 1 each; ``Q_i = w_i^2 / s_i^2``).
     energy_weight
@@ -694,7 +720,10 @@ def solve_orbit(
     pool = FlightPool(workers=1) if pool is None else pool
     counter = {"iterations": 0, "flights": 0, "rejected": 0}
     history: list[dict[str, Any]] = []
-    x = np.array(pmap.x0 if x_start is None else x_start, dtype=float)
+    x = np.array(pmap.x0, dtype=float)
+    if x_start is not None:
+        given = np.asarray(x_start, dtype=float)
+        x = np.where(np.isnan(given), x, given)
     p = np.array(pmap.p0 if p_start is None else p_start, dtype=float)
     try:
         for stage in range(wake_updates + 1):

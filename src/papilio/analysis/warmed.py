@@ -198,4 +198,52 @@ class WarmedMap:
         return WarmedMap(self.warmed(x, p), self.warmup)
 
 
-__all__ = ["WarmedMap"]
+
+def own_wake_periodicity_error(pmap: Any, x: ArrayLike, p: ArrayLike | None = None,
+                               periods: int = 3) -> np.ndarray:
+    """``(x_k(T) - x) / scales`` of ``periods`` periods, each from ``x``, in the wake they make.
+
+    "Periodic with the wake it makes": period ``k`` starts from the body state ``x`` (reset)
+    in the wake, lattice memory and histories that period ``k - 1`` left (carried on), the
+    warm-up of :class:`WarmedMap`; period 1 starts from the map's base state. At an orbit of
+    the full model (body and wake) every row is small, whatever the orbit's stability: the
+    resets stop an unstable orbit from amplifying the residual of the period before
+    (:func:`papilio.analysis.periodic.periodicity_error` flies on without resets and measures
+    that growth too; docs/periodic.md, "Periodic in the wake it makes").
+
+    Parameters
+    ----------
+    pmap
+        The period map (a :class:`papilio.analysis.periodic.PeriodMap` or any map with its
+        interface and ``rebased(x, p)``).
+    x
+        Body state at every period start (``pmap.state_names``).
+    p
+        Parameters (default ``pmap.p0``).
+    periods
+        Periods flown (>= 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        (periods, m) scaled residuals (below 1 in magnitude: within the periodicity
+        tolerances of :data:`papilio.analysis.periodic.STATE_SCALES`).
+
+    Raises
+    ------
+    papilio.errors.DivergenceError
+        A period left the case's limits.
+    """
+    if isinstance(periods, bool) or int(periods) < 1:
+        raise ConfigError(f"periods = {periods!r}: must be an integer >= 1")
+    x = np.asarray(x, dtype=float)
+    p = np.asarray(pmap.p0 if p is None else p, dtype=float)
+    rows = []
+    m = pmap
+    for _ in range(int(periods)):
+        m = m.rebased(x, p)  # one period from x in the wake the last one left
+        rows.append((np.asarray(m.x0, dtype=float) - x) / np.asarray(pmap.scales))
+    return np.array(rows)
+
+
+__all__ = ["WarmedMap", "own_wake_periodicity_error"]

@@ -17,8 +17,11 @@ periodicity tolerances, cost J, energy loss). The Jacobian's flights run in ``--
 local processes (default: the machine's cores) or on the Dask scheduler ``--scheduler``.
 ``--wake MODEL`` flies the case with another lattice wake model (its saved start state, made
 with the old wake, is dropped: the search starts after the case's prescribed lead-in);
-``--start-from TRIM.json`` starts the search from the initial body state of another orbit's
-trim record. Together: the free-wake orbit searched from the lumped-vortex one,
+``--feathering passive`` flies it with passive wing torsion instead (the same way: the
+lead-in flown again); ``--start-from TRIM.json`` starts the search from the initial body
+state of another orbit's trim record (a rigid wing's record into a passive search: the
+feathering states are the lead-in's). Together: the free-wake orbit searched from the
+lumped-vortex one,
 ``papilio trim cases/yokoyama2013_periodic_no_wake.toml --wake free --start-from
 cases/yokoyama2013_periodic_no_wake.json ...``.
 For a free wake (a rough map, docs/periodic.md, "The free-wake orbit"): ``--fd-step`` (the
@@ -35,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import sys
 import time as _time
@@ -93,6 +97,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--wake", default=None,
                    help="fly the case with this vortex-lattice wake model instead (none, rigid, "
                         "free); a saved start state is dropped: the lead-in is flown again")
+    p.add_argument("--feathering", default=None, choices=("prescribed", "passive"),
+                   help="fly the case with this feathering (passive: the torsion spring of "
+                        "Senda et al. 2012, the case's wings.torsion_* keys, default k = "
+                        "8.0e-4 N m/rad, zeta = 0.7); a saved start state is dropped: the "
+                        "lead-in is flown again")
     p.add_argument("--start-from", default=None,
                    help="trim record (trim.json) whose initial body state starts the search "
                         "(e.g. another wake model's orbit); the case gives the kinematics")
@@ -158,6 +167,8 @@ def main(args: argparse.Namespace) -> int:
     base = None
     if args.wake is not None:
         case = _with_wake(case, args.wake)
+    if args.feathering is not None:
+        case = _with_feathering(case, args.feathering)
     if args.steps_per_flap is not None:
         from papilio.analysis.trim import resampled
 
@@ -220,20 +231,38 @@ def main(args: argparse.Namespace) -> int:
 
 
 def _start_state(path: str, case: Any) -> list[float]:
-    """The initial body state of the trim record ``path``, in the case's state order."""
-    from papilio.analysis.periodic import state_names_for
+    """The initial body state of the trim record ``path``, in the case's state order.
+
+    A rigid wing's record starts a passive wing's search: its missing feathering states are
+    NaN, i.e. the base state's (the passive wing's after the lead-in, :func:`solve_orbit`).
+    """
+    from papilio.analysis.periodic import FEATHERING_STATE_NAMES, state_names_for
 
     try:
         initial = json.loads(Path(path).read_text())["initial_state"]
         names = state_names_for(case)
         missing = [n for n in names if n not in initial]
-        values = [float(initial[n]) for n in names if n in initial]
+        values = [float(initial[n]) if n in initial else math.nan for n in names]
     except (OSError, ValueError, KeyError, TypeError) as err:
         raise ConfigError(f"--start-from = {path!r}: not a trim record with an "
                           f"'initial_state' ({err})") from None
-    if missing:
+    if any(n not in FEATHERING_STATE_NAMES for n in missing):
         raise ConfigError(f"--start-from = {path!r}: initial_state lacks {missing}")
     return values
+
+
+def _with_feathering(case: Any, feathering: str) -> Any:
+    """``case`` with ``wings.feathering = feathering`` and without a saved start state (a
+    rigid wing's saved state has no free feathering coordinate)."""
+    from dataclasses import replace
+
+    if case.wings.feathering == feathering:
+        return case
+    if case.free_flight.prescribed_flaps < 1:
+        raise ConfigError("--feathering: free_flight.prescribed_flaps = 0; the new wings need "
+                          "a prescribed lead-in (>= 1 flap)")
+    return replace(case, wings=replace(case.wings, feathering=feathering),
+                   free_flight=replace(case.free_flight, initial_state=None))
 
 
 def _with_wake(case: Any, wake: str) -> Any:
