@@ -53,6 +53,7 @@ from papilio.dynamics import ButterflyModel
 from papilio.io.case import case_from_mapping, load_case
 from papilio.outputs import generalized
 from papilio.simulate import FullSystem, Simulation
+from papilio.studies.spec import set_key
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "yokoyama2013_free_flight.toml"
 #: End of the downstroke of individual B's stroke [fraction of T] (the preset's beta law).
@@ -88,15 +89,11 @@ def first_free_flap(overrides: dict[str, object], save: Path | None = None) -> d
         and T after it; release state; mean lifts / mg; wall and CPU seconds; load average.
     """
     data = tomllib.loads(CASE.read_text())
-    data["time"]["flaps"] = 1
-    data["output"] = {"vtk_every_steps": 0, "checkpoint_every_flaps": 0}
-    data["free_flight"]["max_attitude_deg"] = 3600.0
-    for key, value in overrides.items():
-        *path, last = key.split(".")
-        table = data
-        for k in path:
-            table = table.setdefault(k, {})
-        table[last] = value
+    # one free flap, no files, and the attitude limit lifted (normal turns past 360 deg)
+    study = {"time.flaps": 1, "output.vtk_every_steps": 0, "output.checkpoint_every_flaps": 0,
+             "free_flight.max_attitude_deg": 3600.0}
+    for key, value in {**study, **overrides}.items():
+        set_key(data, key, value)
     case = case_from_mapping(data)
     row: dict[str, object] = {"overrides": dict(overrides), "load_start": os.getloadavg()[0]}
     cpu0 = resource.getrusage(resource.RUSAGE_SELF)
