@@ -198,7 +198,6 @@ class WarmedMap:
         return WarmedMap(self.warmed(x, p), self.warmup)
 
 
-
 def own_wake_periodicity_error(pmap: Any, x: ArrayLike, p: ArrayLike | None = None,
                                periods: int = 3) -> np.ndarray:
     """``(x_k(T) - x) / scales`` of ``periods`` periods, each from ``x``, in the wake they make.

@@ -78,10 +78,6 @@ class ControlDesign:
         One-period flights flown for the design.
     orbit
         The :class:`papilio.analysis.orbit.PeriodicOrbit`.
-    state_step
-        Central-difference step of the states [state scales].
-    parameter_step
-        Central-difference step of the inputs [rad].
     """
 
     gains: LqrGains
@@ -90,8 +86,6 @@ class ControlDesign:
     a_source: str
     flights: int
     orbit: Any
-    state_step: float = STATE_STEP
-    parameter_step: float = DEFAULT_PARAMETER_STEP
 
     def summary(self) -> dict[str, Any]:
         """``{"gain", "closed_loop_multipliers", "max_abs", ...}`` (JSON-ready).
@@ -116,8 +110,7 @@ class ControlDesign:
             "A_source": self.a_source,
             "flights": self.flights,
             "samples_per_period": self.gains.samples_per_period,
-            "state_step": self.state_step,
-            "parameter_step_rad": self.parameter_step,
+            **self.gains.design_steps,
             **({"mid_period_gain": self.gains.mid_period.gain.tolist()}
                if self.gains.mid_period is not None else {}),
         }
@@ -304,8 +297,7 @@ def design_from_orbit(where: str | Path, inputs: str = "all", workers: int | Non
                      mid_period=mid, design_steps={"state_step": hx_scale,
                                                    "parameter_step_rad": hp_rad})
     return ControlDesign(gains=gains, design=d, open_loop_multipliers=np.linalg.eigvals(a),
-                         a_source=a_source, flights=counter["flights"], orbit=orbit,
-                         state_step=hx_scale, parameter_step=hp_rad)
+                         a_source=a_source, flights=counter["flights"], orbit=orbit)
 
 
 def write_controlled(design: ControlDesign, out: str | Path, inputs: str,
@@ -362,6 +354,7 @@ def write_controlled(design: ControlDesign, out: str | Path, inputs: str,
     data["description"] = (f"{stem} under the sampled-data LQR of Senda et al. 2012 §6 "
                            f"(papilio control, inputs {inputs}): same start state")
     g = design.gains
+    steps = g.design_steps
     data["control"] = {
         "law": "lqr", "gains": gains_file, "inputs": inputs,
         "input_scale_rad": float(orbit.case.control.input_scale),
@@ -378,9 +371,10 @@ def write_controlled(design: ControlDesign, out: str | Path, inputs: str,
               f"--name {name}"
               + (f" --samples-per-period {g.samples_per_period}"
                  if g.samples_per_period != 1 else "")
-              + (f" --state-step {design.state_step:g}"
-                 if design.state_step != STATE_STEP else "")
-              + (f" --parameter-step {design.parameter_step:g}"
-                 if design.parameter_step != DEFAULT_PARAMETER_STEP else "") + "\n")
+              + (f" --state-step {steps['state_step']:g}"
+                 if steps.get("state_step", STATE_STEP) != STATE_STEP else "")
+              + (f" --parameter-step {steps['parameter_step_rad']:g}"
+                 if steps.get("parameter_step_rad", DEFAULT_PARAMETER_STEP)
+                 != DEFAULT_PARAMETER_STEP else "") + "\n")
     atomic_write_text(case_path, header + tomli_w.dumps(data))
     return {"gains": gains_path, "case": case_path}
