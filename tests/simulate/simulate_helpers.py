@@ -81,3 +81,12 @@ def first_free_flap(**overrides: object) -> dict[str, float]:
         out[f"theta_{name}"] = float(q[i, 4])
         out[f"dy_{name}"] = float(q[i, 1] - q[i0, 1])
     return out
+
+
+#: The resolution on which the first free flap (normal leading edge) meets issue 13's
+#: convergence target: 12 x 24 panels per wing, 200 steps per flap (docs/aerodynamics.md, "The
+#: first free flap: convergence and causes"; the case's 6 x 12 at 100 steps is 0.4 rad away).
+#: Measured (main at 494aa50): 4.796 rad, -27.50 mm; 18 x 36 panels 4.808 rad, -26.88 mm; 400
+#: steps per flap 4.793 rad, -26.36 mm.
+CONVERGED_FREE_FLIGHT = {"aerodynamics.n_chord": 12, "aerodynamics.n_span": 24,
+                         "time.steps_per_flap": 200}
