@@ -212,3 +212,71 @@ def test_a_crossing_motion_set_in_flight_stops_the_run_with_policy_error() -> No
     with pytest.raises(DivergenceError, match="new motion makes plates cross"):
         sim.run()
     assert len(changed) == 1
+
+
+#: Individual B with passive wing torsion (Senda et al. 2012's spring), 4 x 8 panels, no wake:
+#: the kinematics' feathering is only the spring's target, the flown angle differs.
+PASSIVE = {"mode": "free_flight", "animal": {"preset": "parantica_sita_b"},
+           "flow": {"speed_m_s": 1.6},
+           "thorax": {"trajectory": "yokoyama2013_default", "pitch_deg": 20.0},
+           "aerodynamics": {"model": "vlm", "wake": "none", "n_chord": 4, "n_span": 8},
+           "time": {"flaps": 1, "steps_per_flap": 100}, "free_flight": {"prescribed_flaps": 1},
+           "wings": {"feathering": "passive"}}
+
+
+def _passive(**aero: object) -> Simulation:
+    data = {**PASSIVE, "aerodynamics": {**PASSIVE["aerodynamics"], **aero}}
+    return Simulation(case_from_mapping(data))
+
+
+def test_passive_wings_are_checked_where_they_fly() -> None:
+    """The flown coordinates decide: B's kinematics are clear of the abdomen (the pre-run scan
+    is silent), but the passive wings twist their trailing edges 1.3 mm into it in the
+    lead-in; the run warns once per pair with the time and depth."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sim = _passive()
+        assert sim.kinematic_intersections() == [] and sim.intersections == []
+        summary = sim.run().summary
+    found = {tuple(r.pair): r for r in sim.intersections}
+    assert set(found) == {("wing_left", "abdomen"), ("wing_right", "abdomen")}
+    messages = [str(w.message) for w in caught if issubclass(w.category, IntersectionWarning)]
+    assert len(messages) == 2 and all("abdomen" in m for m in messages)
+    assert summary["intersections"] == [r.message() for r in sim.intersections]
+    for r in found.values():
+        assert -sim.case.period <= r.first_time <= r.time < 0.0  # in the lead-in
+        assert 0.5e-3 < r.depth < 3e-3
+
+
+def test_flown_sagittal_crossing_of_passive_wings_against_the_flown_clearance() -> None:
+    """Tips swept back (mean lead-lag 3 x -0.091 rad): the kinematics cross the sagittal plane
+    by 1.08 mm, the flown wings by more; the report's depth is the deepest node past the plane
+    over the records, as papilio.analysis.periodic.sagittal_clearance_at (its own code)
+    measures it from the same flown states."""
+    from papilio.analysis.periodic import _wing_grids, sagittal_clearance_at
+
+    data = {**PASSIVE, "animal": {"preset": "parantica_sita_b",
+                                  "kinematics": {"eta": {"mean_rad": -0.273}}}}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IntersectionWarning)
+        sim = Simulation(case_from_mapping(data))
+        kinematic = {r.pair: r.depth for r in sim.kinematic_intersections()}
+        sim.run()
+    flown = {r.pair: r.depth for r in sim.intersections}
+    clearance = min(sagittal_clearance_at(sim.system, _wing_grids(sim), r.q, r.qd)
+                    for r in sim.loop.records)
+    for wing in ("wing_left", "wing_right"):
+        assert flown[(wing, SAGITTAL_PLANE)] == pytest.approx(-clearance, rel=1e-9)
+        assert flown[(wing, SAGITTAL_PLANE)] > kinematic[(wing, SAGITTAL_PLANE)] + 1e-4
+
+
+def test_flown_crossing_of_passive_wings_stops_the_run_with_policy_error() -> None:
+    from papilio.errors import DivergenceError
+
+    sim = _passive(intersections="error")
+    with pytest.raises(DivergenceError, match="abdomen") as err:
+        sim.run()
+    # stopped at the end of the first flap run (the records are checked flap by flap), the
+    # results up to there kept
+    assert err.value.time == pytest.approx(0.0, abs=1e-9)
+    assert err.value.dataset["time"].values[-1] == pytest.approx(0.0, abs=1e-9)

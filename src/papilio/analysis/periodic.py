@@ -429,7 +429,7 @@ class PeriodMap:
                        aerodynamics=replace(case.aerodynamics, intersections="warn"))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            found = Simulation(case).intersections
+            found = Simulation(case).kinematic_intersections()
         if self.flown_clearance:
             found = [r for r in found if r.pair[1] not in WING_BODIES + (SAGITTAL_PLANE,)]
         return [r.message() for r in found]

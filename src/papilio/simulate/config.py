@@ -121,8 +121,10 @@ class AeroConfig:
     intersections
         What a vortex-lattice run does when two wings (or a wing and a body) pass through
         each other: ``"warn"`` (one warning with the time and depth, default), ``"error"``
-        (stop with a ConfigError) or ``"ignore"``. Other models are not checked: their loads
-        do not depend on the wings seeing each other.
+        (stop with a ConfigError before the run; with passive wings, whose flown coordinates
+        are checked flap by flap, with a DivergenceError that keeps the results) or
+        ``"ignore"``. Other models are not checked: their loads do not depend on the wings
+        seeing each other.
     """
 
     model: str = "vlm"

@@ -258,6 +258,92 @@ class IntersectionWarning(UserWarning):
     """Two of the animal's plates, or a plate and a body, pass through each other."""
 
 
+class IntersectionScan:
+    """Crossing plates and bodies, accumulated instant by instant: the deepest per pair.
+
+    The check of :func:`scan_intersections` for one instant at a time, so that a run whose
+    wings move under their own dynamics (passive feathering: the flown angle is not the
+    kinematics') can check the coordinates it flew, record by record.
+
+    Parameters
+    ----------
+    surfaces
+        ``(body name, node grid in the body frame [m])`` of each plate.
+    spheroids
+        ``(body name, shape, centre in the body frame [m])`` of each spheroid body.
+    pairs
+        Check the plates against each other (False: only against the spheroids).
+    midplane
+        With ``pairs``: the body whose sagittal plane no plate may pass from its joint's side
+        (see :func:`scan_intersections`).
+    """
+
+    def __init__(self, surfaces: Sequence[tuple[str, FloatArray]],
+                 spheroids: Sequence[tuple[str, Spheroid, FloatArray]], pairs: bool = True,
+                 midplane: str | None = "thorax") -> None:
+        self.surfaces = [(name, np.asarray(nodes, dtype=float)) for name, nodes in surfaces]
+        self.spheroids = list(spheroids)
+        self.pairs = pairs
+        self.midplane = midplane
+        chords = [float(np.mean(np.linalg.norm(nodes[-1] - nodes[0], axis=-1)))
+                  for _, nodes in self.surfaces]
+        #: Crossings up to this depth [m] count as touching (a hundredth of the smaller
+        #: plate's mean chord).
+        self.tolerance = TOUCH_TOLERANCE_CHORDS * min(chords)
+        self._found: dict[tuple[str, str], IntersectionReport] = {}
+
+    def _note(self, pair: tuple[str, str], t: float, depth: float) -> None:
+        if depth <= self.tolerance:
+            return
+        rep = self._found.get(pair)
+        if rep is None:
+            self._found[pair] = IntersectionReport(pair, t, depth, t)
+        elif depth > rep.depth:
+            rep.time, rep.depth = t, depth
+
+    def add(self, system: Any, t: float, q: FloatArray, qd: FloatArray) -> None:
+        """Check one instant.
+
+        Parameters
+        ----------
+        system
+            The multibody system (``body_states(q, qd, frame)``).
+        t
+            Time [s].
+        q, qd
+            (15,) generalized coordinates and rates (Yokoyama et al. 2013 order).
+        """
+        states = system.body_states(q, qd, frame="lab")
+        placed = [(name, states[name].position + nodes @ states[name].rotation.T)
+                  for name, nodes in self.surfaces]
+        for i in range(len(placed) if self.pairs else 0):
+            for j in range(i + 1, len(placed)):
+                self._note((placed[i][0], placed[j][0]), t,
+                           plate_crossing_depth(placed[i][1], placed[j][1]))
+        if self.pairs and self.midplane is not None and self.midplane in states:
+            mid = states[self.midplane]
+            for name, nodes in placed:
+                self._note((name, SAGITTAL_PLANE), t, sagittal_crossing(
+                    nodes, states[name].position, mid.position, mid.rotation[:, 1]))
+        for body, shape, centre in self.spheroids:
+            st = states[body]
+            for name, nodes in placed:
+                self._note((name, body), t, spheroid_penetration(
+                    nodes, st.position + st.rotation @ centre, st.rotation[:, 0],
+                    shape.semi_length, shape.semi_width))
+
+    def reports(self) -> list[IntersectionReport]:
+        """The pairs found crossing so far.
+
+        Returns
+        -------
+        list of IntersectionReport
+            One per pair found crossing deeper than :attr:`tolerance`, deepest first (the
+            objects are updated by later :meth:`add` calls).
+        """
+        return sorted(self._found.values(), key=lambda r: -r.depth)
+
+
 def scan_intersections(system: Any, motion: Any, surfaces: Sequence[tuple[str, FloatArray]],
                        spheroids: Sequence[tuple[str, Spheroid, FloatArray]],
                        t0: float, period: float, steps: int, pairs: bool = True,
@@ -266,7 +352,8 @@ def scan_intersections(system: Any, motion: Any, surfaces: Sequence[tuple[str, F
 
     The joints' motion is what moves the wings relative to each other and to the bodies, and
     it is prescribed and periodic in every run mode with rigid feathering, so one period
-    sampled at the run's step decides it for the whole run.
+    sampled at the run's step decides it for the whole run (passive feathering: the flown
+    coordinates decide, :class:`IntersectionScan` record by record).
 
     Parameters
     ----------
@@ -296,38 +383,8 @@ def scan_intersections(system: Any, motion: Any, surfaces: Sequence[tuple[str, F
         One per pair that crosses deeper than the touching tolerance (plates: a hundredth
         of the smaller mean chord; bodies: the same length), deepest first.
     """
-    chords = [float(np.mean(np.linalg.norm(nodes[-1] - nodes[0], axis=-1)))
-              for _, nodes in surfaces]
-    tolerance = TOUCH_TOLERANCE_CHORDS * min(chords)
-    found: dict[tuple[str, str], IntersectionReport] = {}
-
-    def note(pair: tuple[str, str], t: float, depth: float) -> None:
-        if depth <= tolerance:
-            return
-        rep = found.get(pair)
-        if rep is None:
-            found[pair] = IntersectionReport(pair, t, depth, t)
-        elif depth > rep.depth:
-            rep.time, rep.depth = t, depth
-
+    scan = IntersectionScan(surfaces, spheroids, pairs=pairs, midplane=midplane)
     for t in t0 + period * np.arange(steps) / steps:
         q, qd, _ = motion.evaluate(float(t))
-        states = system.body_states(q, qd, frame="lab")
-        placed = [(name, states[name].position + nodes @ states[name].rotation.T)
-                  for name, nodes in surfaces]
-        for i in range(len(placed) if pairs else 0):
-            for j in range(i + 1, len(placed)):
-                note((placed[i][0], placed[j][0]), float(t),
-                     plate_crossing_depth(placed[i][1], placed[j][1]))
-        if pairs and midplane is not None and midplane in states:
-            mid = states[midplane]
-            for name, nodes in placed:
-                note((name, SAGITTAL_PLANE), float(t), sagittal_crossing(
-                    nodes, states[name].position, mid.position, mid.rotation[:, 1]))
-        for body, shape, centre in spheroids:
-            st = states[body]
-            for name, nodes in placed:
-                note((name, body), float(t), spheroid_penetration(
-                    nodes, st.position + st.rotation @ centre, st.rotation[:, 0],
-                    shape.semi_length, shape.semi_width))
-    return sorted(found.values(), key=lambda r: -r.depth)
+        scan.add(system, float(t), q, qd)
+    return scan.reports()

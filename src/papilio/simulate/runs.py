@@ -66,6 +66,7 @@ from papilio.simulate.feathering import (
 )
 from papilio.simulate.intersection import (
     IntersectionReport,
+    IntersectionScan,
     IntersectionWarning,
     scan_intersections,
 )
@@ -209,6 +210,10 @@ class Simulation:
             from papilio.control.sampled import attach_controller
 
             self.controller = attach_controller(self)
+        #: Passive wings with the lattice: the flown coordinates are checked record by record
+        #: (the kinematics' feathering is only the spring's target); None otherwise.
+        self._flown_scans = self._flown_intersection_scans()
+        self._flown_scanned = 0
         self.intersections = self._check_intersections()
         #: Per kept record: the fraction of each wing's trailing edge the air reaches first
         #: (:mod:`papilio.simulate.validity`; vortex-lattice runs only), filled as records come.
@@ -298,6 +303,52 @@ class Simulation:
         return boundary_layer_core_radius(b.wing_area / b.wing_tip_length, speed,
                                           c.flow.kinematic_viscosity)
 
+    def _intersection_geometry(self) -> list[tuple[list[Any], list[Any], bool]] | None:
+        """``(surfaces, spheroids, pairs)`` of the two scans every lattice run makes, or None
+        when nothing is checked (policy ``"ignore"``, a model other than the lattice, fewer
+        than two wings).
+
+        The wings against each other, the thorax's sagittal plane and the abdomen; and,
+        without their root columns, against the thorax (the wing joints sit on the thorax:
+        its root chords start on the thorax surface).
+        """
+        # crossing plates spoil the panel method's loads (collocation points next to the other
+        # wing's vortices); the quasi-steady strips and the other models do not see each other
+        if self.case.aerodynamics.intersections == "ignore" \
+                or self.case.aerodynamics.model != "vlm":
+            return None
+        b = self.case.butterfly
+        surfaces = [(name, np.asarray(sf.nodes)) for name, sf in
+                    zip(WING_BODIES, getattr(self.aero, "surfaces", []), strict=False)]
+        if len(surfaces) < 2:
+            return None
+        abdomen = [("abdomen", b.abdomen_shape,
+                    np.array([-b.abdomen_shape.semi_length, 0.0, 0.0]))]
+        thorax = [("thorax", b.thorax_shape, np.zeros(3))]
+        return [(surfaces, abdomen, True),
+                ([(n, nodes[:, 1:]) for n, nodes in surfaces], thorax, False)]
+
+    def _flown_intersection_scans(self) -> list[IntersectionScan] | None:
+        """The record-by-record scans of a passive-wing lattice run (None for the others)."""
+        geometry = self._intersection_geometry()
+        if geometry is None or not self.case.wings.passive:
+            return None
+        return [IntersectionScan(surfaces, spheroids, pairs=pairs)
+                for surfaces, spheroids, pairs in geometry]
+
+    def _report_intersections(self, reports: list[IntersectionReport], t0: float,
+                              in_flight: str | None = None) -> None:
+        """Warn of new crossings, or raise under policy ``"error"``: before the run a
+        :class:`~papilio.errors.ConfigError`, ``in_flight`` (what crossed, for the message) a
+        :class:`~papilio.errors.DivergenceError` at ``t0`` [s]."""
+        if reports and self.case.aerodynamics.intersections == "error":
+            line = f"aerodynamics.intersections = 'error': {reports[0].message()}"
+            if in_flight is not None:
+                raise DivergenceError(f"t = {t0:.6g} s: {in_flight} ({line})", time=t0)
+            raise ConfigError(line)
+        for r in reports:
+            warnings.warn(r.message(), IntersectionWarning, stacklevel=3)
+
     def _check_intersections(self, t0: float = 0.0,
                              known: frozenset[tuple[str, str]] = frozenset(),
                              in_flight: bool = False) -> list[IntersectionReport]:
@@ -308,38 +359,67 @@ class Simulation:
         Before the run a crossing with policy ``"error"`` refuses the case
         (:class:`~papilio.errors.ConfigError`); ``in_flight`` (a controller changed the joints'
         motion during the run) it stops the run (:class:`~papilio.errors.DivergenceError`,
-        the results so far kept).
+        the results so far kept). Passive wings are not scanned here: their feathering is
+        flown, and :meth:`_check_flown_intersections` checks each record instead.
         """
-        policy = self.case.aerodynamics.intersections
-        # crossing plates spoil the panel method's loads (collocation points next to the other
-        # wing's vortices); the quasi-steady strips and the other models do not see each other
-        if policy == "ignore" or self.case.aerodynamics.model != "vlm":
+        if self._flown_scans is not None:
             return []
-        b = self.case.butterfly
-        surfaces = [(name, np.asarray(sf.nodes)) for name, sf in
-                    zip(WING_BODIES, getattr(self.aero, "surfaces", []), strict=False)]
-        if len(surfaces) < 2:
-            return []
-        # the wing joints sit on the thorax: its root chords start on the thorax surface,
-        # so the thorax is checked against the wings without their root columns
-        spheroids = [("abdomen", b.abdomen_shape,
-                      np.array([-b.abdomen_shape.semi_length, 0.0, 0.0]))]
-        reports = scan_intersections(self.system, self.motion, surfaces, spheroids,
-                                     t0, self.case.period, self.case.time.steps_per_flap)
-        reports += scan_intersections(
-            self.system, self.motion, [(n, nodes[:, 1:]) for n, nodes in surfaces],
-            [("thorax", b.thorax_shape, np.zeros(3))], t0, self.case.period,
-            self.case.time.steps_per_flap, pairs=False)
-        reports = [r for r in reports if r.pair not in known]
-        if reports and policy == "error":
-            line = f"aerodynamics.intersections = 'error': {reports[0].message()}"
-            if in_flight:
-                raise DivergenceError(f"t = {t0:.6g} s: the joints' new motion makes plates "
-                                      f"cross ({line})", time=t0)
-            raise ConfigError(line)
-        for r in reports:
-            warnings.warn(r.message(), IntersectionWarning, stacklevel=2)
+        reports = [r for r in self.kinematic_intersections(t0) if r.pair not in known]
+        self._report_intersections(reports, t0, "the joints' new motion makes plates cross"
+                                   if in_flight else None)
         return reports
+
+    def kinematic_intersections(self, t0: float = 0.0) -> list[IntersectionReport]:
+        """Crossings of the prescribed joint motion over one period from ``t0`` [s].
+
+        What every rigid-wing lattice run checks before it starts
+        (:func:`papilio.simulate.intersection.scan_intersections`), without warning; for
+        passive wings the kinematics' feathering is only the spring's target (the run
+        checks its flown records instead). Empty when nothing is checked (policy
+        ``"ignore"``, a model other than the vortex lattice).
+
+        Parameters
+        ----------
+        t0
+            Start of the period [s].
+
+        Returns
+        -------
+        list of IntersectionReport
+            One per crossing pair.
+        """
+        geometry = self._intersection_geometry()
+        reports: list[IntersectionReport] = []
+        for surfaces, spheroids, pairs in geometry or []:
+            reports += scan_intersections(self.system, self.motion, surfaces, spheroids, t0,
+                                          self.case.period, self.case.time.steps_per_flap,
+                                          pairs=pairs)
+        return reports
+
+    def _check_flown_intersections(self, stop: bool = True) -> None:
+        """Passive wings: check the records flown since the last call (each pair reported
+        once, when first found; the summary gives its deepest crossing); policy ``"error"``
+        stops the run there (:class:`~papilio.errors.DivergenceError`, results kept) unless
+        ``stop`` is False (the run is already stopping: only recorded and warned)."""
+        if self._flown_scans is None:
+            return
+        records = self.loop.records
+        if self._flown_scanned > len(records):  # restored to an earlier instant: scan again
+            self._flown_scanned = 0
+        known = {r.pair for r in self.intersections}
+        for rec in records[self._flown_scanned:]:
+            for scan in self._flown_scans:
+                scan.add(self.system, float(rec.t), rec.q, rec.qd)
+        self._flown_scanned = len(records)
+        reports = [r for scan in self._flown_scans for r in scan.reports()]
+        new = [r for r in reports if r.pair not in known]
+        self.intersections += new
+        if stop:
+            self._report_intersections(new, float(self.loop.t),
+                                       "the flown passive wings make plates cross")
+        else:
+            for r in new:
+                warnings.warn(r.message(), IntersectionWarning, stacklevel=2)
 
     def initial_state(self) -> tuple[float, np.ndarray, np.ndarray]:
         """``(t0, q0, qd0)``: the prescribed motion at ``t0`` (the lead-in flaps before the
@@ -400,6 +480,7 @@ class Simulation:
                 for every, _ in self._samplers:  # stop at sampling instants too
                     stop = min(stop, (self.loop.n_steps // every + 1) * every)
                 self.loop.run(stop - self.loop.n_steps)
+                self._check_flown_intersections()
                 if self.lead_flaps and self.loop.n_steps == self.lead_flaps * spf:
                     # release at the end of the lead-in (the start of flap 0), before any
                     # checkpoint of this instant
@@ -415,6 +496,7 @@ class Simulation:
                     on_flap(self)
         except DivergenceError as err:
             self.wall_s = _time.perf_counter() - start
+            self._check_flown_intersections(stop=False)
             result = self.result(diverged=err.time)
             err.dataset = result.dataset  # type: ignore[attr-defined]
             err.summary = result.summary  # type: ignore[attr-defined]
