@@ -12,9 +12,12 @@ example runs the first free flap, the one the paper's Fig. 15 shows.
 The paper (Navier-Stokes with immersed boundaries) finds the thorax pitch at ``t = T`` much
 larger than at the release (the butterfly turns nose-up, its abdomen's weight winning over the
 head-down aerodynamic moment), the altitude kept and the butterfly swept downstream in the
-tunnel frame (0.5 m/s backwards at ``t = T``). papilio's potential-flow free flight pitches the
-other way (nose-down) with the kinematics fitted to the paper's figures: see
-:doc:`/aerodynamics` ("Known limits") and :doc:`/reproduction`.
+tunnel frame (0.5 m/s backwards at ``t = T``). papilio's panel method (the case's ``normal``
+leading edge, 6 x 12 panels) turns nose-up too, but by about 5 rad within the flap, and has
+fallen about 26 mm at ``t = T``: its lift acts about 10 mm ahead of the animal's centre of
+mass, unbalanced (:doc:`/aerodynamics`, "Free flight of individual B" and "The first free flap:
+convergence and causes"). The same flap with the other flow models is the slow example
+:doc:`slow_yokoyama2013_free_flight_models`.
 """
 
 from pathlib import Path

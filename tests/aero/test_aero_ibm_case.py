@@ -13,10 +13,12 @@ from papilio.io.case import load_case
 CASES = Path(__file__).resolve().parents[2] / "cases"
 
 
-def test_shipped_navier_stokes_case_reads():
-    case = load_case(str(CASES / "yokoyama2013_tethered_navier_stokes.toml"))
+@pytest.mark.parametrize("name, mode", [("yokoyama2013_tethered_navier_stokes", "tethered"),
+                                        ("yokoyama2013_free_flight_navier_stokes", "free_flight")])
+def test_shipped_navier_stokes_case_reads(name, mode):
+    case = load_case(str(CASES / f"{name}.toml"))
     ns = case.aerodynamics.navier_stokes
-    assert case.aerodynamics.model == "navier_stokes"
+    assert case.aerodynamics.model == "navier_stokes" and case.mode == mode
     assert isinstance(ns, NavierStokesConfig)
     assert ns.box_chords == (12.0, 8.0, 8.0) and ns.cells_per_chord == 6.0
 
