@@ -15,8 +15,12 @@ from __future__ import annotations
 
 import pytest
 
-#: Test files, longest first (CPU-s each in a warm run: 20, 17, 16, 12, 5, 5, 4, 4, 4, 3, 3).
+#: Test files, longest first (CPU-s each in a warm run: 20, 17, 16, 12, 5, 5, 4, 4, 4, 3, 3),
+#: after the two longest slow files (``make test-slow``: about 14 and 6 CPU minutes), so that
+#: they start first there.
 LONGEST_FIRST: tuple[str, ...] = (
+    "tests/simulate/test_simulate_free_flight_converged_step.py",
+    "tests/simulate/test_simulate_free_flight_converged_mesh.py",
     "tests/studies/test_studies_sweep.py",
     "tests/control/test_control_closed_loop.py",
     "tests/aero/test_aero_ibm.py",

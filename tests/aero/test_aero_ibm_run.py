@@ -54,6 +54,7 @@ def test_navier_stokes_free_flight_obeys_newton_after_the_release(tmp_path):
     tests/simulate/test_simulate_modes.py; the explicit loads' O(dt) lag is the tolerance: at
     40 steps per flap this grid's rough loads miss it by 12 % in x, at the case's 100 steps
     the balance holds to 2e-3)."""
+    from flight_checks import assert_com_obeys_newton
     from papilio.outputs import generalized
 
     text = (CASES / "yokoyama2013_free_flight_navier_stokes.toml").read_text()
@@ -74,11 +75,5 @@ def test_navier_stokes_free_flight_obeys_newton_after_the_release(tmp_path):
     np.testing.assert_allclose(tau[t > 1e-12][:, [0, 1, 4]], 0.0, atol=0.0)
     q = generalized(ds, "q").values
     assert abs(q[-1, 4] - q[free][0, 4]) > 0.05  # the pitch is free and moves
-    dt = case.dt
-    c = ds["center_of_mass"].values[free]
-    m = case.butterfly.total_mass
-    dv = (c[-1] - c[-2]) / dt - (c[1] - c[0]) / dt
-    impulse = (ds["aero_force"].values[free][1:-1].sum(axis=0) * dt / m
-               + np.array([0.0, -case.flow.gravity, 0.0]) * dt * (len(c) - 2))
-    np.testing.assert_allclose(dv, impulse, rtol=0, atol=2e-3 * np.abs(impulse).max())
+    dv = assert_com_obeys_newton(ds, case, 2e-3)
     assert abs(dv[1]) > 0.1  # not 0 = 0

@@ -11,6 +11,7 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from papilio.dynamics import ButterflyModel, LongitudinalModel, Partition
 from papilio.io.case import case_from_mapping
@@ -90,3 +91,12 @@ def first_free_flap(**overrides: object) -> dict[str, float]:
 #: steps per flap 4.793 rad, -26.36 mm.
 CONVERGED_FREE_FLIGHT = {"aerodynamics.n_chord": 12, "aerodynamics.n_span": 24,
                          "time.steps_per_flap": 200}
+
+
+def assert_converged_free_flight(finer: dict[str, object]) -> None:
+    """Issue 13 item 5 on :data:`CONVERGED_FREE_FLIGHT`: theta_t(T) within 0.05 rad and
+    y_t(T) within 2 mm of the flight refined by the dotted keys ``finer``."""
+    base = first_free_flap(**CONVERGED_FREE_FLIGHT)
+    refined = first_free_flap(**{**CONVERGED_FREE_FLIGHT, **finer})
+    assert refined["theta_end"] == pytest.approx(base["theta_end"], abs=0.05)
+    assert refined["dy_end"] == pytest.approx(base["dy_end"], abs=2e-3)

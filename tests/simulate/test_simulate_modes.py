@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from flight_checks import assert_com_obeys_newton
 from papilio.io.case import case_from_mapping
 from papilio.outputs import generalized
 from papilio.simulate import Simulation
@@ -87,12 +88,5 @@ def test_simulate_free_flight_releases_at_zero() -> None:
     # telescope to the change of its velocity; midpoint rule for the loads). Measured 3e-4 of
     # the velocity change at 60 steps per flap (2e-4 at 120: the explicit loads' O(dt) lag);
     # a thorax still held (tau_cont1 != 0) breaks it by the tether force, order m g.
-    free = t > -1e-12
-    dt = case.dt
-    c = ds["center_of_mass"].values[free]
-    m = case.butterfly.total_mass
-    dv = (c[-1] - c[-2]) / dt - (c[1] - c[0]) / dt
-    impulse = (ds["aero_force"].values[free][1:-1].sum(axis=0) * dt / m
-               + np.array([0.0, -case.flow.gravity, 0.0]) * dt * (len(c) - 2))
-    np.testing.assert_allclose(dv, impulse, rtol=0, atol=2e-3 * np.abs(impulse).max())
+    dv = assert_com_obeys_newton(ds, case, 2e-3)
     assert abs(dv[1]) > 0.1  # the balance is not trivially 0 = 0 (0.28 m/s measured)
