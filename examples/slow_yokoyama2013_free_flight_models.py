@@ -16,7 +16,7 @@ stand-in thorax trajectory, then free) with three of papilio's flow models:
   from which its height is converged (its pitch at ``T`` still moves 0.13 rad to 13 x 27);
 - the immersed-boundary Navier-Stokes model, the paper's own method, on the coarse CPU grid of
   ``cases/yokoyama2013_free_flight_navier_stokes.toml`` (6 cells per mean chord, the paper
-  about 220; docs/navier_stokes.md, "Free flight of individual B", has 9 and 12).
+  about 220; docs/navier_stokes.md, "Free flight of individual B", has 9, 12 and 15).
 
 None of them gives the paper's flap: ``normal`` tumbles (about 4.8 rad, falling about
 27 mm), ``shedding`` pitches up moderately, as the paper's, but climbs about 20 mm, and the
