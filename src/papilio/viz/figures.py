@@ -131,11 +131,19 @@ def _mode(ds: Any) -> str | None:
     return None if mode is None else str(mode)
 
 
+#: Longest one-line figure title [characters]; a longer one puts the case on a second line
+#: (a long case name, e.g. yokoyama2013_free_flight_navier_stokes, ran off the figure).
+TITLE_LINE = 60
+
+
 def _title(ds: Any, what: str) -> str:
     case = ds.attrs.get("case")
     mode = _mode(ds)
     bits = [b for b in (case, mode) if b]
-    return f"{what} ({', '.join(bits)})" if bits else what
+    if not bits:
+        return what
+    line = f"{what} ({', '.join(bits)})"
+    return line if len(line) <= TITLE_LINE else f"{what}\n({', '.join(bits)})"
 
 
 # ---------------------------------------------------------------------------------- figures
